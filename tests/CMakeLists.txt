@@ -1,0 +1,30 @@
+include(GoogleTest)
+# Tests find the reference data beside the project root (../shared/data) and the
+# project's own files through these definitions.
+get_filename_component(QUAKERAIL_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+set(QUAKERAIL_TEST_DEFINITIONS
+  QUAKERAIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  QUAKERAIL_SHARED_DATA="${QUAKERAIL_SHARED_DATA}"
+  QUAKERAIL_BINARY="$<TARGET_FILE:quakerail>")
+
+foreach(suite unit validation regression)
+  file(GLOB suite_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/*.cpp)
+  if(suite_sources)
+    add_executable(${suite}_tests ${suite_sources})
+    target_link_libraries(${suite}_tests PRIVATE quakerail_engine GTest::gtest_main nlohmann_json::nlohmann_json)
+    target_compile_definitions(${suite}_tests PRIVATE ${QUAKERAIL_TEST_DEFINITIONS})
+    add_dependencies(${suite}_tests quakerail)
+    gtest_discover_tests(${suite}_tests TEST_PREFIX "${suite}." DISCOVERY_TIMEOUT 60
+      PROPERTIES LABELS ${suite})
+  endif()
+endforeach()
+
+if(QUAKERAIL_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+  if(bench_sources)
+    add_executable(quakerail_bench ${bench_sources})
+    target_link_libraries(quakerail_bench PRIVATE quakerail_engine benchmark::benchmark_main)
+    target_compile_definitions(quakerail_bench PRIVATE ${QUAKERAIL_TEST_DEFINITIONS})
+  endif()
+endif()

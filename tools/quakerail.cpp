@@ -1,0 +1,2 @@
+// quakerail command line (being built).
+int main() { return 0; }
