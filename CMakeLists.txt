@@ -24,6 +24,7 @@ find_package(fcl REQUIRED)
 # Bullet must be the double-precision build: Debian ships it as bullet-float64.
 pkg_check_modules(BULLET64 REQUIRED IMPORTED_TARGET bullet-float64)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(PNG REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
