@@ -3,6 +3,7 @@
 // and vertical directions of the track frame. Vehicle and structure
 // coordinates are relative to the ground; the acceleration enters as the
 // inertial load −m·ι·ü_g, so no record is ever integrated to displacement.
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -61,11 +62,47 @@ AccelerationHistory read_record(const std::string& path, const RecordOptions& op
 
 /// The samples of a record as read (for tests and summaries).
 struct RecordSamples {
-  double step = 0.0;
+  double step = 0.0;           ///< s; 0 when the times are not evenly spaced (see `times`)
   std::vector<double> values;  ///< m/s^2 after unit and scale
+  /// s, from the record's start (first entry = options.start); filled only for
+  /// two-column files whose times are not evenly spaced.
+  std::vector<double> times;
   int header_count = -1;       ///< point count stated in the header, −1 if none
+  RecordFormat format = RecordFormat::Automatic;  ///< the format actually read
+  double unit_to_si = 0.0;     ///< the factor used (9.80665 for g)
 };
 RecordSamples read_record_samples(const std::string& path, const RecordOptions& options);
+
+/// A history from evenly spaced samples (m/s^2, first at `start`), linear
+/// between samples and zero outside [start, start + (n−1)·step].
+AccelerationHistory make_sampled(std::vector<double> values, double step, double start,
+                                 std::string description);
+
+/// Enveloped, filtered white noise: a Kanai–Tajimi filtered stationary process
+/// (Kanai 1957; Tajimi 1960) multiplied by a Jennings, Housner & Tsai (1968)
+/// envelope e(t) = (t/rise)^2 for t < rise, 1 up to strong_end, then
+/// exp(−decay·(t − strong_end)). Deterministic for a given seed.
+struct KanaiTajimiOptions {
+  double ground_frequency = 15.6;  ///< ω_g (rad/s), firm soil (Kanai–Tajimi's usual value)
+  double ground_damping = 0.6;     ///< ζ_g (−), firm soil
+  /// Two-sided spectral density S0 of the bedrock white noise in ω (m^2/s^3).
+  /// Ignored when target_peak > 0.
+  double white_noise_intensity = 0.01;
+  /// If > 0, the motion is scaled so that its largest |a| equals this (m/s^2).
+  double target_peak = 0.0;
+  double duration = 30.0;     ///< s, length of the motion
+  double step = 0.005;        ///< s, sample step
+  double rise_time = 2.0;     ///< s, end of the quadratic rise (Jennings type: assumed default)
+  double strong_end = 12.0;   ///< s, end of the strong phase (assumed default)
+  double decay = 0.25;        ///< 1/s, exponential decay rate after strong_end (assumed default)
+  double start = 0.0;         ///< s, time at which the motion begins
+  std::uint64_t seed = 1;     ///< seed of the std::mt19937_64 generator
+};
+AccelerationHistory make_kanai_tajimi(const KanaiTajimiOptions& options);
+/// The samples behind make_kanai_tajimi (m/s^2, evenly spaced by options.step).
+std::vector<double> kanai_tajimi_samples(const KanaiTajimiOptions& options);
+/// Jennings, Housner & Tsai (1968) envelope as used by make_kanai_tajimi (t from the motion's start).
+double jennings_envelope(double t, double rise_time, double strong_end, double decay);
 
 /// Base excitation of a scene: one history per direction.
 struct GroundMotion {
