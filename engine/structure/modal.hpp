@@ -1,0 +1,111 @@
+#pragma once
+// Modal analysis of the assembled structure (MODEL.md §7): lowest modes of
+// K φ = λ M φ by shift-invert Lanczos (Spectra), mass-normalised (φᵀ M φ = 1),
+// participation factors and effective modal masses per direction, modal damping.
+//
+// Relative coordinates (MODEL.md §1): u = Φ q relative to the ground frame G; the
+// ground acceleration loads mode i by −Γ_i,d ü_g,d with Γ_i,d = φ_iᵀ M ι_d.
+#include <Eigen/Core>
+#include <optional>
+#include <vector>
+
+#include "structure/assembly.hpp"
+#include "structure/model.hpp"
+
+namespace quakerail::structure {
+
+struct ModalAnalysisOptions {
+  /// Number of modes wanted. With a cut-off frequency this is the starting batch.
+  int mode_count = 20;
+  /// Keep every mode with f <= cutoff, Hz (unset: exactly mode_count modes).
+  std::optional<double> cutoff_frequency;
+  /// Spectral shift σ, (rad/s)². Negative so that K − σM is positive definite even
+  /// for free structures; its size only sets the conditioning.
+  double shift = -1.0;
+  /// Spectra convergence tolerance and iteration limit.
+  double tolerance = 1e-10;
+  int max_iterations = 1000;
+};
+
+/// Modal damping: ratio per mode, a single ratio for all modes, or Rayleigh
+/// C = α M + β K, which gives 2 ζ_i ω_i = α + β ω_i² (Chopra, Dynamics of
+/// Structures, §11.4).
+struct ModalDamping {
+  std::vector<double> ratio_per_mode;  ///< used when not empty (missing tail: uniform_ratio)
+  double uniform_ratio = 0.0;
+  double rayleigh_mass = 0.0;       ///< α, 1/s
+  double rayleigh_stiffness = 0.0;  ///< β, s
+};
+
+/// What the solver shares read-only across runs.
+struct ModalBasis {
+  DofMap dofs;
+  Eigen::VectorXd eigenvalues;   ///< λ_i = ω_i², (rad/s)²
+  Eigen::VectorXd circular_frequencies;  ///< ω_i, rad/s (0 for rigid-body modes)
+  Eigen::VectorXd frequencies;   ///< f_i, Hz
+  /// Mode shapes over all node DOFs (nodes × 6 rows, zeros at supported DOFs),
+  /// mass-normalised. Row = node_index·6 + DOF.
+  Eigen::MatrixXd shapes;
+  /// Participation factors Γ_i,d = φ_iᵀ M ι_d (modes × 3, d = x, y, z), kg^½.
+  Eigen::MatrixXd participation;
+  /// Effective modal masses Γ_i,d² (modes × 3), kg.
+  Eigen::MatrixXd effective_mass;
+  /// Total translational mass per direction ι_dᵀ M ι_d over the free DOFs, kg.
+  Eigen::Vector3d total_mass = Eigen::Vector3d::Zero();
+  /// Modal damping ratios ζ_i and coefficients c_i = 2 ζ_i ω_i (1/s; finite also
+  /// for rigid-body modes, where only α contributes).
+  Eigen::VectorXd damping_ratios;
+  Eigen::VectorXd damping_coefficients;
+  /// Φᵀ C Φ from the model's dampers (modes × modes; generally not diagonal: its
+  /// diagonal is added to damping_coefficients, the rest is left to the solver).
+  Eigen::MatrixXd damper_modal_matrix;
+
+  int mode_count() const { return static_cast<int>(eigenvalues.size()); }
+  /// Displacement of one node (ux uy uz rx ry rz) in frame S relative to G: Φ_node q.
+  Eigen::Matrix<double, 6, 1> node_displacement(int node_index, const Eigen::Ref<const Eigen::VectorXd>& q) const {
+    return shapes.middleRows(static_cast<Eigen::Index>(node_index) * kDofsPerNode, kDofsPerNode) * q;
+  }
+  /// The 6 × modes block of Φ for a node.
+  auto node_shapes(int node_index) const {
+    return shapes.middleRows(static_cast<Eigen::Index>(node_index) * kDofsPerNode, kDofsPerNode);
+  }
+};
+
+/// Assembles the model and computes its lowest modes. Validates the model first
+/// (InputError). Throws SimulationError-free std::runtime_error if Spectra fails.
+ModalBasis modal_analysis(const StructureModel& model, const ModalAnalysisOptions& options = {},
+                          const ModalDamping& damping = {});
+
+/// Same, on an already assembled system (no validation).
+ModalBasis modal_analysis(const AssembledSystem& system, const ModalAnalysisOptions& options = {},
+                          const ModalDamping& damping = {});
+
+/// Sets damping_ratios and damping_coefficients of a basis (also callable later).
+void apply_modal_damping(ModalBasis& basis, const ModalDamping& damping);
+
+/// A rail line carried by a chain of beam elements: the rail point at distance s
+/// along the chain follows the beam axis with the element's shape functions
+/// (Hermite cubic for the transverse displacements, linear for axial and torsion)
+/// plus the rigid offset r from the beam axis to the rail (u_rail = u + θ × r).
+class RailLine {
+ public:
+  /// `node_ids`: consecutive nodes of the chain (each neighbouring pair must be a
+  /// beam element of the model); `offset`: from the beam axis to the rail in S, m.
+  RailLine(const StructureModel& model, const std::vector<int>& node_ids, const Eigen::Vector3d& offset);
+
+  double length() const { return cumulative_length_.back(); }
+  /// Rail displacement (frame S, relative to G) at arc length s along the chain, m.
+  /// s outside [0, length] is clamped to the ends.
+  Eigen::Vector3d displacement(const ModalBasis& basis, double s, const Eigen::Ref<const Eigen::VectorXd>& q) const;
+  /// The 3 × modes matrix mapping q to that displacement (for forces: Fᵀ back to
+  /// the modes is its transpose times F).
+  Eigen::MatrixXd shape_row(const ModalBasis& basis, double s) const;
+
+ private:
+  std::vector<int> node_indices_;
+  std::vector<double> cumulative_length_;
+  std::vector<Eigen::Matrix3d> frames_;  ///< R_SL per segment
+  Eigen::Vector3d offset_;
+};
+
+}  // namespace quakerail::structure
