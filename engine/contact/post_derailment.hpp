@@ -1,33 +1,49 @@
 #pragma once
 // Wheel–track-structure contact after derailment (paper §3.3, MODEL.md §5).
-// The solver calls this instead of WheelRailContact once a wheel's d_y has
-// passed u_F or u_G. Same kinematics and force conventions as wheel_rail.hpp
-// (per-wheel field-positive frame, forces on the wheel at R, moments about R).
-#include "contact/profile.hpp"
+//
+// A 2-D cross-section in the wheel's field-positive frame, relative to the rail
+// reference point (the rail's nominal contact point, z = 0 at the rail top):
+//  - the slab (or sleeper/ballast top) as a half-space below z = slab_top;
+//  - the rail as a rigid box: head width × rail height, centred on the head centreline;
+//  - the wheel as the region above its profile between its back face and rim face.
+// Each contact is a penalty spring–dashpot on the interpenetration with Coulomb
+// friction in the surface plane. Against the rail box the smaller of the vertical
+// (landing on the top) and lateral (hitting a side) penetrations is resolved.
 #include "contact/wheel_rail.hpp"
 
 namespace quakerail::contact {
 
-/// Cross-section of the track structure a derailed wheel can land on or hit.
-struct TrackStructureSection {
-  double slab_height = -0.2;      ///< m, slab top relative to rail top (z)
-  double rail_height = 0.174;     ///< m, JIS 60 kg
-  double rail_head_width = 0.065; ///< m, JIS 60 kg
-  double stiffness = 5e8;         ///< N/m, penalty stiffness (assumed, MODEL.md §5)
-  double restitution = 0.3;       ///< coefficient of restitution (assumed)
-  double friction = 0.3;          ///< Coulomb friction in the contact plane
-  double effective_mass = 1000.0; ///< kg, mass used to turn restitution into damping (≈ half a wheelset)
+struct PostDerailmentParameters {
+  double slab_top = -0.20;        ///< m, relative to rail top (MODEL.md §5: rail height + pad; assumed)
+  double rail_height = 0.174;     ///< m, JIS 60 kg (V)
+  double rail_head_width = 0.065; ///< m, JIS 60 kg (V)
+  double stiffness = 5e8;         ///< N/m, penalty stiffness (assumed, MODEL.md §5: 1e8–1e9)
+  double restitution = 0.3;       ///< coefficient of restitution of an impact (assumed)
+  double effective_mass = 1000.0; ///< kg, mass behind an impact for the damping (assumed: ≈ half a wheelset)
+  double friction = 0.3;          ///< Coulomb μ on the structure (assumed)
+  double slip_velocity_scale = 0.01;  ///< m/s, regularisation of Coulomb friction at zero slip
 };
 
 class PostDerailmentContact {
  public:
-  /// `wheel` in the frame of profile.hpp; `gauge` places the wheel on its rail.
-  PostDerailmentContact(const Profile& wheel, const TrackGauge& gauge, const TrackStructureSection& section);
-  /// Forces on a derailed wheel (slab top, top and sides of its own rail). No allocation.
-  /// Fills `in_contact`, forces and moments, `vertical_approach` (largest vertical
-  /// interpenetration, m, negative when clear), rail_lateral_force / rail_vertical_force.
+  /// Takes the wheel profile and its placement from the pre-derailment table.
+  PostDerailmentContact(const ContactGeometryTable& table, PostDerailmentParameters parameters = {});
+  /// Forces on a derailed wheel (zone 0: vertical contacts, zone 1: lateral). No allocation.
   void evaluate(const WheelRailKinematics& k, WheelRailForces& out) const;
-  const TrackStructureSection& section() const;
+  /// Viscous coefficient c = 2ζ·sqrt(k·m) (N·s/m), ζ chosen for the restitution.
+  double damping() const;
+  const PostDerailmentParameters& parameters() const;
+  /// Damping ratio ζ at which a linear spring–dashpot whose force is clamped at
+  /// zero (no adhesion) rebounds with coefficient of restitution e.
+  static double damping_ratio_for_restitution(double e);
+  /// Restitution of that clamped spring–dashpot at damping ratio ζ (dimensionless impact).
+  static double restitution_for_damping_ratio(double zeta);
+
+ private:
+  const ContactGeometryTable* table_;
+  PostDerailmentParameters parameters_;
+  double damping_ = 0.0;
+  double rail_centre_ = 0.0;  ///< η of the rail head centreline from the rail reference (m)
 };
 
 }  // namespace quakerail::contact

@@ -12,6 +12,7 @@
 //    below the tread). `taping_line()` is the η of the taping line.
 // The table builder places the wheel on the rail with the gauge and the
 // back-to-back distance (TrackGauge).
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -40,7 +41,17 @@ class Profile {
   /// Interpolated height, slope dz/dη and curvature at η (no allocation).
   double height(double eta) const;
   double slope(double eta) const;
+  /// Signed curvature z''/(1+z'^2)^(3/2) (1/m); > 0 where the profile is convex downwards.
   double curvature(double eta) const;
+
+ private:
+  /// Index i of the segment [eta_[i], eta_[i+1]] holding η (clamped to the ends).
+  std::size_t segment(double eta) const;
+  ProfileKind kind_ = ProfileKind::Rail;
+  std::string name_;
+  std::vector<double> eta_, z_;
+  std::vector<double> knot_slope_;  // Akima slopes at the points (C1 piecewise-cubic Hermite)
+  double taping_line_ = 0.0;
 };
 
 /// Parametric profiles shipped with the program (documented in docs/model.md).
@@ -54,6 +65,10 @@ Profile make_conical_wheel(double conicity);
 /// Reads a SIMPACK-style profile text file (.prw wheel / .prr rail), as in the
 /// Manchester benchmark files, and converts it to this frame. Throws
 /// InputError (file:line: error: ...) on malformed input.
-Profile read_simpack_profile(const std::string& path);
+/// Wheel files: the SIMPACK y is measured from the taping line; the taping line is
+/// taken at `wheel_taping_line_from_back_face` (70 mm, EN 13715) from the back face.
+/// Rail files: a canted rail is detected from the symmetry of its head and un-canted;
+/// the head centreline is the middle of the head 14 mm below its top.
+Profile read_simpack_profile(const std::string& path, double wheel_taping_line_from_back_face = 0.070);
 
 }  // namespace quakerail::contact

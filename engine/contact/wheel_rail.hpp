@@ -81,7 +81,25 @@ class ContactGeometryTable {
   double flangeway_clearance() const;
   double d_y_min() const;
   double d_y_max() const;
-  // (implementation-defined storage)
+  /// d(rise)/d(d_y) of a zone at d_y (for the normal damping rate), 0 where the zone is absent.
+  double rise_slope(int zone, double d_y) const;
+  /// Where the profiles sit (for the post-derailment cross-section).
+  const TrackGauge& gauge() const;
+  /// y of the rail head centreline from the track centre (m), field-positive.
+  double rail_centreline() const;
+  /// η of the wheel's back face and rim outer face relative to R at d_y = 0 (m).
+  double wheel_back_face() const;
+  double wheel_rim_face() const;
+  /// Wheel profile height at η relative to R (η from R, z = 0 at the nominal contact point).
+  double wheel_height(double eta_from_reference) const;
+
+ private:
+  TrackGauge gauge_;
+  Profile wheel_;
+  double d_y_min_ = 0, d_y_max_ = 0, step_ = 1;
+  double half_spacing_ = 0, field_limit_ = 0, gauge_limit_ = 0, clearance_ = 0;
+  double rail_centreline_ = 0, wheel_nominal_eta_ = 0, wheel_nominal_z_ = 0;
+  std::vector<ContactZoneGeometry> samples_[kContactZones];
 };
 
 /// Forces on the wheel at its reference point R, in the per-wheel
@@ -90,8 +108,8 @@ struct WheelRailForces {
   double longitudinal = 0.0;  ///< F_x (N)
   double lateral = 0.0;       ///< F_η (N), field-positive
   double vertical = 0.0;      ///< F_z (N), up
-  double roll_moment = 0.0;   ///< moment about x through R (N·m), field-positive sense (η towards z)
-  double yaw_moment = 0.0;    ///< moment about z through R (N·m), includes spin moment M_z
+  double roll_moment = 0.0;   ///< moment about x through R (N·m), field-positive sense (η towards z), like `roll`
+  double yaw_moment = 0.0;    ///< moment about z through R (N·m), TRACK-frame sense (anticlockwise seen from above, not mirrored), like `yaw`; includes the spin moment M_z
   // Diagnostics
   double normal_force[kContactZones] = {0, 0};  ///< H per zone (N)
   double normal_approach[kContactZones] = {0, 0};  ///< δ per zone (m), > 0 in contact
@@ -127,6 +145,10 @@ class WheelRailContact {
   double static_vertical_approach(double wheel_load) const;
   const ContactGeometryTable& table() const;
   const WheelRailParameters& parameters() const;
+
+ private:
+  ContactGeometryTable table_;
+  WheelRailParameters parameters_;
 };
 
 }  // namespace quakerail::contact

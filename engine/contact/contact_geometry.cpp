@@ -1,0 +1,208 @@
+// Contact-geometry tables from the 2-D profiles (MODEL.md §3). For each lateral
+// displacement d_y of the wheel (field-positive) the vertical gap between the
+// wheel and the inclined rail is minimised separately over the tread and the
+// flange part of the wheel; see docs/model-contact.md.
+#include <algorithm>
+#include <cmath>
+
+#include "contact/creep.hpp"
+#include "contact/hertz.hpp"
+#include "contact/placement.hpp"
+#include "contact/wheel_rail.hpp"
+
+namespace quakerail::contact {
+namespace {
+
+constexpr double kSampleStep = 1e-4;         // m, lateral sampling of the gap before refinement
+constexpr double kFlangeRootSlope = 0.7002;  // tan 35°: the wheel is split where its slope falls below this
+constexpr double kMinTransverseCurvature = 0.025;  // 1/m (radius 20 m): floor for conformal contact
+
+struct ZoneMinimum {
+  bool found = false;
+  bool at_split = false;  // the minimum sits on the artificial tread/flange boundary
+  double gap = 0, y = 0;
+};
+
+}  // namespace
+
+ContactGeometryTable ContactGeometryTable::build(const Profile& wheel, const Profile& rail, const TrackGauge& gauge,
+                                                 const WheelRailParameters& parameters, double d_y_min,
+                                                 double d_y_max, double d_y_step) {
+  if (wheel.kind() != ProfileKind::Wheel || rail.kind() != ProfileKind::Rail)
+    throw InputError({}, "contact geometry: expected a wheel profile and a rail profile");
+  if (!(d_y_max > d_y_min) || !(d_y_step > 0))
+    throw InputError({}, "contact geometry: expected d_y_min < d_y_max and a positive step");
+  ContactGeometryTable table;
+  table.gauge_ = gauge;
+  table.wheel_ = wheel;
+  const PlacedRail placed = place_rail(rail, gauge);
+  const Profile& rz = placed.profile;
+  table.rail_centreline_ = placed.centreline;
+  const double back = gauge.back_to_back / 2;
+
+  // Split the wheel at its flange root: from the flange tip outwards, the first
+  // point where the slope falls below tan 35°.
+  const auto& we = wheel.eta();
+  const auto& wz = wheel.z();
+  const std::size_t tip = static_cast<std::size_t>(std::min_element(wz.begin(), wz.end()) - wz.begin());
+  double split = wheel.taping_line();
+  bool on_face = false;
+  for (std::size_t i = tip; i < we.size(); ++i) {
+    const double slope = wheel.slope(we[i]);
+    if (slope > kFlangeRootSlope) on_face = true;
+    else if (on_face) { split = we[i]; break; }
+  }
+
+  // Gap between the wheel (at lateral shift d_y, height offset h) and the rail at y.
+  auto gap = [&](double y, double d_y, double h) { return wheel.height(y - back - d_y) + h - rz.height(y); };
+  auto minimise = [&](double d_y, double h, int zone) {
+    ZoneMinimum best;
+    const double lo_all = std::max(rz.eta_min(), back + d_y + wheel.eta_min());
+    const double hi_all = std::min(rz.eta_max(), back + d_y + wheel.eta_max());
+    const double ys = back + d_y + split;
+    const double lo = zone == kTreadZone ? std::max(lo_all, ys) : lo_all;
+    const double hi = zone == kTreadZone ? hi_all : std::min(hi_all, ys);
+    if (!(hi > lo)) return best;
+    const int n = std::max(2, static_cast<int>((hi - lo) / kSampleStep));
+    int arg = 0;
+    double value = 1e9;
+    for (int k = 0; k <= n; ++k) {
+      const double g = gap(lo + (hi - lo) * k / n, d_y, h);
+      if (g < value) { value = g; arg = k; }
+    }
+    // Golden-section refinement on the neighbouring samples.
+    double a = lo + (hi - lo) * std::max(0, arg - 1) / n, b = lo + (hi - lo) * std::min(n, arg + 1) / n;
+    const double phi = 0.5 * (std::sqrt(5.0) - 1);
+    double x1 = b - phi * (b - a), x2 = a + phi * (b - a), f1 = gap(x1, d_y, h), f2 = gap(x2, d_y, h);
+    for (int it = 0; it < 60; ++it) {
+      if (f1 < f2) { b = x2; x2 = x1; f2 = f1; x1 = b - phi * (b - a); f1 = gap(x1, d_y, h); }
+      else { a = x1; x1 = x2; f1 = f2; x2 = a + phi * (b - a); f2 = gap(x2, d_y, h); }
+    }
+    const double y = 0.5 * (a + b), g = gap(y, d_y, h);
+    best.found = true;
+    best.y = g < value ? y : lo + (hi - lo) * arg / n;
+    best.gap = std::min(g, value);
+    const bool at_upper = arg == n, at_lower = arg == 0;
+    best.at_split = zone == kTreadZone ? (at_lower && lo == ys) : (at_upper && hi == ys);
+    return best;
+  };
+
+  // Nominal position: the height offset that makes the wheel just touch at d_y = 0.
+  const ZoneMinimum t0 = minimise(0, 0, kTreadZone), f0 = minimise(0, 0, kFlangeZone);
+  QUAKERAIL_CHECK(t0.found, "the wheel tread does not overlap the rail at d_y = 0");
+  const double h0 = -std::min(t0.gap, f0.found ? f0.gap : 1e9);
+  const double y0 = (!f0.found || t0.gap <= f0.gap) ? t0.y : f0.y;
+  table.half_spacing_ = y0;
+  table.wheel_nominal_eta_ = y0 - back;
+  table.wheel_nominal_z_ = wheel.height(y0 - back);
+  const double r0 = gauge.nominal_rolling_radius;
+
+  table.d_y_min_ = d_y_min;
+  table.step_ = d_y_step;
+  const int count = static_cast<int>(std::floor((d_y_max - d_y_min) / d_y_step + 1e-9)) + 1;
+  table.d_y_max_ = d_y_min + (count - 1) * d_y_step;
+  for (auto& s : table.samples_) s.assign(count, ContactZoneGeometry{});
+  std::vector<double> flange_rise(count, -1e9);
+
+  for (int i = 0; i < count; ++i) {
+    const double d_y = d_y_min + i * d_y_step;
+    const ZoneMinimum zm[kContactZones] = {minimise(d_y, h0, kTreadZone), minimise(d_y, h0, kFlangeZone)};
+    if (zm[kFlangeZone].found) flange_rise[i] = -zm[kFlangeZone].gap;
+    for (int zone = 0; zone < kContactZones; ++zone) {
+      const ZoneMinimum& m = zm[zone];
+      const ZoneMinimum& other = zm[1 - zone];
+      if (!m.found) continue;
+      const bool wins = !other.found || (zone == kTreadZone ? m.gap <= other.gap : m.gap < other.gap);
+      if (m.at_split && !wins) continue;
+      ContactZoneGeometry& g = table.samples_[zone][i];
+      g.exists = true;
+      g.rise = -m.gap;
+      const double eta_w = m.y - back - d_y;
+      g.contact_angle = std::atan(rz.slope(m.y));
+      g.rolling_radius = r0 - (wheel.height(eta_w) - table.wheel_nominal_z_);
+      g.lateral_position = m.y - (y0 + d_y);
+      // Relative curvatures: longitudinal from the rolling radius seen in the contact
+      // normal (r/cos γ), transverse from the two profile curvatures (convex positive).
+      const double along = std::cos(g.contact_angle) / (2 * g.rolling_radius);
+      const double across = std::max(kMinTransverseCurvature,
+                                     0.5 * (wheel.curvature(eta_w) - rz.curvature(m.y)));
+      const HertzSolution hz = solve_hertz(along, across, parameters.young_modulus, parameters.poisson_ratio);
+      g.hertz_constant = hz.hertz_constant;
+      g.semi_axis_a = hz.semi_axis_a;
+      g.semi_axis_b = hz.semi_axis_b;
+      const KalkerCoefficients c = kalker_coefficients(hz.semi_axis_a / hz.semi_axis_b, parameters.poisson_ratio);
+      g.c11 = c.c11;
+      g.c22 = c.c22;
+      g.c23 = c.c23;
+      g.c33 = c.c33;
+    }
+  }
+  // Flangeway clearance: the d_y ≥ 0 at which the flange part first touches the rail
+  // with the wheel at its nominal height.
+  table.clearance_ = 0;
+  const int i0 = static_cast<int>(std::lround(-d_y_min / d_y_step));
+  for (int i = std::max(1, i0 + 1); i < count; ++i)
+    if (flange_rise[i] >= 0 && flange_rise[i - 1] < 0) {
+      const double t = -flange_rise[i - 1] / (flange_rise[i] - flange_rise[i - 1]);
+      table.clearance_ = d_y_min + (i - 1 + t) * d_y_step;
+      break;
+    }
+  // Derailment limits (MODEL.md §3): field side when the back face passes the rail
+  // head centreline; gauge side when the rim's outer face passes it.
+  table.field_limit_ = placed.centreline - back;
+  table.gauge_limit_ = placed.centreline - (back + wheel.eta_max());
+  return table;
+}
+
+void ContactGeometryTable::lookup(double d_y, ContactGeometry& out) const {
+  const double pos = std::clamp((d_y - d_y_min_) / step_, 0.0, static_cast<double>(samples_[0].size() - 1));
+  const std::size_t i = std::min(static_cast<std::size_t>(pos), samples_[0].size() - 2);
+  const double t = pos - static_cast<double>(i);
+  for (int zone = 0; zone < kContactZones; ++zone) {
+    const ContactZoneGeometry& a = samples_[zone][i];
+    const ContactZoneGeometry& b = samples_[zone][i + 1];
+    ContactZoneGeometry& o = out[zone];
+    if (a.exists && b.exists) {
+      auto mix = [t](double u, double v) { return u + t * (v - u); };
+      o.exists = true;
+      o.rise = mix(a.rise, b.rise);
+      o.contact_angle = mix(a.contact_angle, b.contact_angle);
+      o.rolling_radius = mix(a.rolling_radius, b.rolling_radius);
+      o.lateral_position = mix(a.lateral_position, b.lateral_position);
+      o.hertz_constant = mix(a.hertz_constant, b.hertz_constant);
+      o.semi_axis_a = mix(a.semi_axis_a, b.semi_axis_a);
+      o.semi_axis_b = mix(a.semi_axis_b, b.semi_axis_b);
+      o.c11 = mix(a.c11, b.c11);
+      o.c22 = mix(a.c22, b.c22);
+      o.c23 = mix(a.c23, b.c23);
+      o.c33 = mix(a.c33, b.c33);
+    } else {
+      // The zone appears or vanishes inside this interval: take the nearer sample.
+      o = t < 0.5 ? a : b;
+    }
+  }
+}
+
+double ContactGeometryTable::rise_slope(int zone, double d_y) const {
+  const double pos = std::clamp((d_y - d_y_min_) / step_, 0.0, static_cast<double>(samples_[0].size() - 1));
+  const std::size_t i = std::min(static_cast<std::size_t>(pos), samples_[0].size() - 2);
+  const auto& a = samples_[zone][i];
+  const auto& b = samples_[zone][i + 1];
+  return a.exists && b.exists ? (b.rise - a.rise) / step_ : 0.0;
+}
+
+double ContactGeometryTable::derived_field_limit() const { return field_limit_; }
+double ContactGeometryTable::derived_gauge_limit() const { return gauge_limit_; }
+double ContactGeometryTable::nominal_half_spacing() const { return half_spacing_; }
+double ContactGeometryTable::flangeway_clearance() const { return clearance_; }
+double ContactGeometryTable::d_y_min() const { return d_y_min_; }
+double ContactGeometryTable::d_y_max() const { return d_y_max_; }
+const TrackGauge& ContactGeometryTable::gauge() const { return gauge_; }
+double ContactGeometryTable::rail_centreline() const { return rail_centreline_; }
+double ContactGeometryTable::wheel_back_face() const { return -wheel_nominal_eta_; }
+double ContactGeometryTable::wheel_rim_face() const { return wheel_.eta_max() - wheel_nominal_eta_; }
+double ContactGeometryTable::wheel_height(double eta_from_reference) const {
+  return wheel_.height(eta_from_reference + wheel_nominal_eta_) - wheel_nominal_z_;
+}
+
+}  // namespace quakerail::contact

@@ -1,0 +1,137 @@
+#include "contact/post_derailment.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace quakerail::contact {
+
+double PostDerailmentContact::restitution_for_damping_ratio(double zeta) {
+  // x'' = −x − 2ζx' while the force x + 2ζx' > 0, from x = 0, x' = 1 (RK4, t in 1/ω).
+  double x = 0, v = 1;
+  const double dt = 1e-4;
+  auto acc = [zeta](double xx, double vv) { return -std::max(0.0, xx + 2 * zeta * vv); };
+  for (int step = 0; step < 200000; ++step) {
+    const double k1x = v, k1v = acc(x, v);
+    const double k2x = v + 0.5 * dt * k1v, k2v = acc(x + 0.5 * dt * k1x, v + 0.5 * dt * k1v);
+    const double k3x = v + 0.5 * dt * k2v, k3v = acc(x + 0.5 * dt * k2x, v + 0.5 * dt * k2v);
+    const double k4x = v + dt * k3v, k4v = acc(x + dt * k3x, v + dt * k3v);
+    x += dt / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
+    v += dt / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+    if (x <= 0 || (v < 0 && x + 2 * zeta * v <= 0)) break;  // separated
+  }
+  return std::max(0.0, -v);
+}
+
+double PostDerailmentContact::damping_ratio_for_restitution(double e) {
+  double lo = 0.0, hi = 5.0;
+  for (int it = 0; it < 50; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (restitution_for_damping_ratio(mid) > e ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+PostDerailmentContact::PostDerailmentContact(const ContactGeometryTable& table, PostDerailmentParameters parameters)
+    : table_(&table), parameters_(parameters) {
+  if (!(parameters_.stiffness > 0) || !(parameters_.effective_mass > 0) || !(parameters_.restitution > 0) ||
+      !(parameters_.restitution <= 1))
+    throw InputError({}, "post-derailment contact: expected a positive stiffness and mass and a restitution in (0, 1]");
+  const double zeta = damping_ratio_for_restitution(parameters_.restitution);
+  damping_ = 2 * zeta * std::sqrt(parameters_.stiffness * parameters_.effective_mass);
+  rail_centre_ = table.rail_centreline() - table.nominal_half_spacing();
+}
+
+double PostDerailmentContact::damping() const { return damping_; }
+const PostDerailmentParameters& PostDerailmentContact::parameters() const { return parameters_; }
+
+void PostDerailmentContact::evaluate(const WheelRailKinematics& k, WheelRailForces& out) const {
+  out = WheelRailForces{};
+  const double s = k.side >= 0 ? 1.0 : -1.0;
+  const double yaw = s * k.yaw, yaw_rate = s * k.yaw_rate;  // mirrored onto a left wheel
+  const double r0 = table_->gauge().nominal_rolling_radius;
+  const double back = k.d_y + table_->wheel_back_face(), rim = k.d_y + table_->wheel_rim_face();
+  // Wheel lower surface at η (rail-reference frame), with the roll as a small rotation about R.
+  auto surface = [&](double eta) { return k.d_z + table_->wheel_height(eta - k.d_y) + k.roll * (eta - k.d_y); };
+  auto lowest = [&](double lo, double hi, double* where) {
+    const int n = 128;
+    double best = 1e9;
+    for (int i = 0; i <= n; ++i) {
+      const double eta = lo + (hi - lo) * i / n, z = surface(eta);
+      if (z < best) { best = z; *where = eta; }
+    }
+    // Golden-section refinement between the neighbouring samples (the flange tip is smooth).
+    const double h = (hi - lo) / n, phi = 0.5 * (std::sqrt(5.0) - 1);
+    double a = std::max(lo, *where - h), b = std::min(hi, *where + h);
+    for (int it = 0; it < 40; ++it) {
+      const double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
+      (surface(x1) < surface(x2) ? b : a) = surface(x1) < surface(x2) ? x2 : x1;
+    }
+    const double refined = 0.5 * (a + b);
+    if (surface(refined) < best) { best = surface(refined); *where = refined; }
+    return best;
+  };
+  double mx = 0, mz = 0;
+  // One penalty contact: penetration δ along the unit normal (n_eta, n_z) at point (eta_c, z_c).
+  auto apply = [&](int zone, double depth, double depth_rate, double n_eta, double n_z, double eta_c, double z_c) {
+    if (depth <= 0) return;
+    const double normal = std::max(0.0, parameters_.stiffness * depth + damping_ * depth_rate);
+    if (normal <= 0) return;
+    // Slip velocity of the wheel material at the contact point.
+    const double radius = r0 - (z_c - k.d_z);
+    const double v_x = k.speed - yaw_rate * (k.half_spacing + eta_c - k.d_y) - k.spin * radius;
+    const double v_eta = k.d_y_rate - k.speed * yaw + k.roll_rate * (radius - r0);
+    const double v_z = k.d_z_rate + k.roll_rate * (eta_c - k.d_y);
+    // Keep the in-plane part (remove the normal component).
+    const double v_n = v_eta * n_eta + v_z * n_z;
+    const double t_eta = v_eta - v_n * n_eta, t_z = v_z - v_n * n_z;
+    const double speed_t = std::sqrt(v_x * v_x + t_eta * t_eta + t_z * t_z);
+    const double scale = parameters_.friction * normal /
+                         std::sqrt(speed_t * speed_t + parameters_.slip_velocity_scale * parameters_.slip_velocity_scale);
+    const double f_x = -scale * v_x, f_eta = normal * n_eta - scale * t_eta, f_z = normal * n_z - scale * t_z;
+    out.longitudinal += f_x;
+    out.lateral += f_eta;
+    out.vertical += f_z;
+    out.normal_force[zone] += normal;
+    out.normal_approach[zone] = std::max(out.normal_approach[zone], depth);
+    const double arm_eta = eta_c - k.d_y, arm_z = z_c - k.d_z;
+    mx += arm_eta * f_z - arm_z * f_eta;
+    mz += -arm_eta * f_x;
+    out.in_contact = true;
+  };
+  // Slab top: vertical.
+  {
+    double where = back;
+    const double z = lowest(back, rim, &where);
+    const double depth = parameters_.slab_top - z;
+    const double rate = -(k.d_z_rate + k.roll_rate * (where - k.d_y));
+    apply(kTreadZone, depth, rate, 0.0, 1.0, where, parameters_.slab_top);
+  }
+  // Rail box: resolve the smallest of landing on top, hitting its field side, hitting its gauge side.
+  {
+    const double left = rail_centre_ - parameters_.rail_head_width / 2, right = rail_centre_ + parameters_.rail_head_width / 2;
+    const double lo = std::max(back, left), hi = std::min(rim, right);
+    if (hi > lo) {
+      double where = lo;
+      const double z = lowest(lo, hi, &where);
+      const double down = -z;  // wheel surface below the rail top
+      if (down > 0) {
+        const double push_field = right - back;  // wheel moves field-wards: its back face clears the rail
+        const double push_gauge = rim - left;    // wheel moves gauge-wards: its rim face clears the rail
+        const double z_side = 0.5 * std::max(z, -parameters_.rail_height);
+        if (down <= push_field && down <= push_gauge) {
+          apply(kTreadZone, down, -(k.d_z_rate + k.roll_rate * (where - k.d_y)), 0.0, 1.0, where, 0.0);
+        } else if (push_field <= push_gauge) {
+          apply(kFlangeZone, push_field, -k.d_y_rate, 1.0, 0.0, right, z_side);
+        } else {
+          apply(kFlangeZone, push_gauge, k.d_y_rate, -1.0, 0.0, left, z_side);
+        }
+      }
+    }
+  }
+  out.roll_moment = mx;
+  out.yaw_moment = s * mz;
+  out.rail_lateral_force = -out.lateral;
+  out.rail_vertical_force = out.vertical;
+}
+
+}  // namespace quakerail::contact

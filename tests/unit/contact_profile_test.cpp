@@ -1,0 +1,102 @@
+// Profiles: parametric shapes and the SIMPACK reader (engine/contact/profile.*).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "contact/profile.hpp"
+
+using namespace quakerail;
+using namespace quakerail::contact;
+
+namespace {
+const std::string kProfiles = std::string(QUAKERAIL_SHARED_DATA) + "/profiles/";
+
+// Head width: distance between the two points where the flank (|slope| > 15) begins.
+double head_width(const Profile& rail) {
+  double left = rail.eta_min(), right = rail.eta_max();
+  for (double e = 0; e > rail.eta_min(); e -= 1e-5)
+    if (std::abs(rail.slope(e)) > 15) { left = e; break; }
+  for (double e = 0; e < rail.eta_max(); e += 1e-5)
+    if (std::abs(rail.slope(e)) > 15) { right = e; break; }
+  return right - left;
+}
+
+std::string write_file(const std::string& name, const std::string& text) {
+  const auto path = (std::filesystem::temp_directory_path() / name).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string error_of(const std::string& path) {
+  try {
+    read_simpack_profile(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+const char* kHeader = "  header.begin\n    type = 1\n  header.end\n  spline.begin\n";
+}  // namespace
+
+// Manchester benchmark S1002: flange height 28 mm (EN 13715 S1002), tolerance 0.3 mm.
+TEST(ContactProfile, ReadsManchesterS1002Wheel) {
+  const Profile w = read_simpack_profile(kProfiles + "MBench_S1002_v3.prw");
+  EXPECT_EQ(w.kind(), ProfileKind::Wheel);
+  double lowest = 1;
+  for (double z : w.z()) lowest = std::min(lowest, z);
+  EXPECT_NEAR(-lowest, 0.028, 3e-4);
+  EXPECT_NEAR(w.taping_line(), 0.070, 1e-12);
+  EXPECT_NEAR(w.height(0.070), 0.0, 1e-4);  // z = 0 at the taping line
+  EXPECT_LT(w.eta_min(), 0.001);            // starts at the back face
+}
+
+// Manchester UIC60 (canted 1:40 in the file): head width 72 mm (UIC60), tolerance 1 mm;
+// after un-canting the head is symmetric to 0.2 mm at 10 mm depth.
+TEST(ContactProfile, ReadsManchesterUic60RailAndUncantsIt) {
+  const Profile r = read_simpack_profile(kProfiles + "MBench_UIC60_v3.prr");
+  EXPECT_EQ(r.kind(), ProfileKind::Rail);
+  EXPECT_NEAR(r.height(0.0), 0.0, 2e-5);
+  EXPECT_NEAR(head_width(r), 0.072, 1e-3);
+  EXPECT_NEAR(r.height(0.020), r.height(-0.020), 2e-4);
+}
+
+// JIS 60 construction: 65 mm head width (JIS E 1101), symmetric, R300 crown at the top.
+TEST(ContactProfile, Jis60RailHasJisWidthAndUicCrown) {
+  const Profile r = make_jis60_rail();
+  EXPECT_NEAR(head_width(r), 0.065, 2e-4);
+  EXPECT_NEAR(r.height(0.012), r.height(-0.012), 1e-9);
+  EXPECT_NEAR(r.curvature(0.005), -1 / 0.300, 0.05 / 0.300);  // crown radius 300 mm (5%)
+  EXPECT_NEAR(r.curvature(0.015), -1 / 0.080, 0.05 / 0.080);  // R80 zone
+}
+
+// Shinkansen arc wheel: flange height 30 mm, flange face 70°, rim 125 mm (MODEL.md §3).
+TEST(ContactProfile, ShinkansenWheelShape) {
+  const Profile w = make_shinkansen_arc_wheel();
+  double lowest = 1;
+  for (double z : w.z()) lowest = std::min(lowest, z);
+  EXPECT_NEAR(-lowest, 0.030, 1e-5);
+  EXPECT_NEAR(std::atan(w.slope(0.028)) * 180 / M_PI, 70.0, 0.05);
+  EXPECT_NEAR(w.eta_max(), 0.125, 1e-9);
+  EXPECT_NEAR(w.curvature(0.09), -1.0, 0.05);  // concave 1000 mm tread arc
+}
+
+TEST(ContactProfile, ConstructorRejectsNonMonotonePoints) {
+  EXPECT_THROW(Profile(ProfileKind::Rail, "x", {0, 1, 1, 2}, {0, 0, 0, 0}), InputError);
+}
+
+TEST(ContactProfile, ReaderErrorsNameFileAndLine) {
+  EXPECT_NE(error_of("/nonexistent/profile.prw").find("/nonexistent/profile.prw: error: cannot open"), std::string::npos);
+  const auto empty = write_file("qr_empty.prw", "");
+  EXPECT_NE(error_of(empty).find(empty + ": error: expected a SIMPACK profile, found an empty file"), std::string::npos);
+  const auto no_block = write_file("qr_noblock.prw", std::string(kHeader) + "  spline.end\n");
+  EXPECT_NE(error_of(no_block).find(": error: expected a 'point.begin' block"), std::string::npos);
+  const auto bad = write_file("qr_bad.prw", std::string(kHeader) + "point.begin\n1.0 2.0\n2.0 abc\npoint.end\n");
+  EXPECT_NE(error_of(bad).find(bad + ":7: error: expected a number for z, found 'abc'"), std::string::npos);
+  const auto order = write_file("qr_order.prw", std::string(kHeader) + "point.begin\n1 0\n2 0\n3 0\n2.5 0\n4 0\npoint.end\n");
+  EXPECT_NE(error_of(order).find(order + ":9: error: expected y strictly increasing"), std::string::npos);
+  const auto open = write_file("qr_open.prw", std::string(kHeader) + "point.begin\n1 0\n2 0\n");
+  EXPECT_NE(error_of(open).find("expected 'point.end'"), std::string::npos);
+}

@@ -1,0 +1,231 @@
+// VALIDATION.md A1–A4 and the post-derailment impact law (MODEL.md §5).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "contact/creep.hpp"
+#include "contact/hertz.hpp"
+#include "contact/post_derailment.hpp"
+#include "contact/wheel_rail.hpp"
+
+using namespace quakerail::contact;
+
+// A1 [computed closed form]: r = 0.43 m rolling, rail crown 0.30 m, flat wheel
+// transverse, N = 70 kN, E = 210 GPa, ν = 0.3. Tolerance 1%.
+TEST(ContactValidation, A1HertzWheelOnRail) {
+  const double n = 70e3;
+  const HertzSolution h = solve_hertz(1 / (2 * 0.43), 1 / (2 * 0.30), 210e9, 0.3);
+  const double a = h.semi_axis_a * std::cbrt(n), b = h.semi_axis_b * std::cbrt(n);
+  std::printf("A1: a = %.4f mm, b = %.4f mm, delta = %.5f mm, p0 = %.1f MPa, k = %.4g N/m\n", a * 1e3, b * 1e3,
+              h.approach(n) * 1e3, h.peak_pressure(n) / 1e6, h.tangent_stiffness(n));
+  EXPECT_NEAR(a, 6.153e-3, 0.01 * 6.153e-3);
+  EXPECT_NEAR(b, 4.841e-3, 0.01 * 4.841e-3);
+  EXPECT_NEAR(a / b, 1.271, 0.01 * 1.271);
+  EXPECT_NEAR(h.approach(n), 0.0831e-3, 0.01 * 0.0831e-3);
+  EXPECT_NEAR(h.peak_pressure(n), 1122e6, 0.01 * 1122e6);
+  EXPECT_NEAR(h.tangent_stiffness(n), 1.26e9, 0.01 * 1.26e9);
+  // With E = 206 GPa (same source): a = 6.192 mm, b = 4.872 mm, δ = 0.0841 mm.
+  const HertzSolution h206 = solve_hertz(1 / (2 * 0.43), 1 / (2 * 0.30), 206e9, 0.3);
+  EXPECT_NEAR(h206.semi_axis_a * std::cbrt(n), 6.192e-3, 0.01 * 6.192e-3);
+  EXPECT_NEAR(h206.semi_axis_b * std::cbrt(n), 4.872e-3, 0.01 * 4.872e-3);
+  EXPECT_NEAR(h206.approach(n), 0.0841e-3, 0.01 * 0.0841e-3);
+}
+
+// Equal curvatures give Hertz's sphere: a = b = (3NR/(4E*))^(1/3), δ = a²/R (exact, 1e-9).
+TEST(ContactValidation, HertzSphereLimit) {
+  const double r = 0.5, n = 1e4, e = 2.1e11, nu = 0.3, e_star = e / (2 * (1 - nu * nu));
+  const HertzSolution h = solve_hertz(1 / (2 * r), 1 / (2 * r), e, nu);
+  const double a = std::cbrt(3 * n * r / (4 * e_star));
+  EXPECT_NEAR(h.semi_axis_a * std::cbrt(n), a, 1e-9 * a);
+  EXPECT_NEAR(h.approach(n), a * a / r, 1e-9 * a * a / r);
+}
+
+// A2: Kalker's table at ν = 0.25 (VALIDATION.md, from CONTACT's copy), rows at table points, 1e-9.
+TEST(ContactValidation, A2KalkerTableAtNuQuarter) {
+  struct R { double g, c11, c22, c23, c33; };
+  const R a_over_b[] = {{0.1, 3.31, 2.52, 0.473, 8.28}, {0.5, 3.62, 3.01, 0.929, 1.93}, {1.0, 4.12, 3.67, 1.47, 1.19},
+                        {0.3, 3.44, 2.75, 0.715, 2.96}, {0.8, 3.91, 3.41, 1.25, 1.37}};
+  for (const auto& r : a_over_b) {
+    const auto c = kalker_coefficients(r.g, 0.25);
+    EXPECT_NEAR(c.c11, r.c11, 1e-9) << r.g;
+    EXPECT_NEAR(c.c22, r.c22, 1e-9) << r.g;
+    EXPECT_NEAR(c.c23, r.c23, 1e-9) << r.g;
+    EXPECT_NEAR(c.c33, r.c33, 1e-9) << r.g;
+  }
+  const R b_over_a[] = {{0.9, 4.22, 3.81, 1.59, 1.11}, {0.5, 5.10, 4.90, 2.62, 0.819}, {0.1, 11.7, 12.8, 14.6, 0.526},
+                        {0.2, 7.78, 8.14, 6.63, 0.601}};
+  for (const auto& r : b_over_a) {
+    const auto c = kalker_coefficients(1 / r.g, 0.25);
+    EXPECT_NEAR(c.c11, r.c11, 1e-9) << r.g;
+    EXPECT_NEAR(c.c22, r.c22, 1e-9) << r.g;
+    EXPECT_NEAR(c.c23, r.c23, 1e-9) << r.g;
+    EXPECT_NEAR(c.c33, r.c33, 1e-9) << r.g;
+  }
+}
+
+// Interpolation: linear in g between rows, ν = 0.3 lies between the 0.25 and 0.5 columns.
+TEST(ContactValidation, A2KalkerInterpolation) {
+  const auto mid = kalker_coefficients(0.55, 0.25);
+  EXPECT_NEAR(mid.c11, 0.5 * (3.62 + 3.72), 1e-9);
+  const auto q = kalker_coefficients(1.0, 0.25), h = kalker_coefficients(1.0, 0.5), p = kalker_coefficients(1.0, 0.3);
+  EXPECT_NEAR(p.c11, q.c11 + 0.2 * (h.c11 - q.c11), 1e-9);
+  EXPECT_GT(p.c22, q.c22);
+  EXPECT_LT(p.c22, h.c22);
+  // a/b = 1 and b/a = 1 rows coincide (continuity across the two halves of the table).
+  const auto just_below = kalker_coefficients(0.9999999, 0.3), just_above = kalker_coefficients(1.0000001, 0.3);
+  EXPECT_NEAR(just_below.c33, just_above.c33, 1e-5);
+}
+
+// Limits g = a/b → 0 (Kalker): C11 → π²/(4(1−ν)), C22 → π²/4, g·C33 → π²/(16(1−ν)).
+// The table ends at g = 0.1, where the asymptote need not hold yet; the check is that
+// every column approaches its limit as g goes 0.2 → 0.1 (strictly closer), and the
+// distances at g = 0.1 are printed for the record.
+TEST(ContactValidation, A2KalkerSmallGLimits) {
+  const double pi2 = M_PI * M_PI;
+  for (double nu : {0.0, 0.25, 0.5}) {
+    const auto c1 = kalker_coefficients(0.1, nu), c2 = kalker_coefficients(0.2, nu);
+    const double l11 = pi2 / (4 * (1 - nu)), l22 = pi2 / 4, l33 = pi2 / (16 * (1 - nu));
+    std::printf("A2 g=0.1 nu=%.2f: C11 %.3f (limit %.3f) C22 %.3f (limit %.3f) g*C33 %.4f (limit %.4f)\n", nu, c1.c11,
+                l11, c1.c22, l22, 0.1 * c1.c33, l33);
+    EXPECT_LT(std::abs(c1.c11 - l11), std::abs(c2.c11 - l11)) << nu;
+    EXPECT_LT(std::abs(c1.c22 - l22), std::abs(c2.c22 - l22)) << nu;
+    EXPECT_LT(std::abs(0.1 * c1.c33 - l33), std::abs(0.2 * c2.c33 - l33)) << nu;
+  }
+}
+
+// A3: Shen–Hedrick–Elkins check points, tolerance 1e-4.
+TEST(ContactValidation, A3SaturationCheckPoints) {
+  EXPECT_NEAR(shen_hedrick_elkins(0.5), 0.4213, 1e-4);
+  EXPECT_NEAR(shen_hedrick_elkins(1.0), 0.7037, 1e-4);
+  EXPECT_NEAR(shen_hedrick_elkins(2.0), 0.9630, 1e-4);
+  EXPECT_NEAR(shen_hedrick_elkins(3.0), 1.0, 1e-4);
+  EXPECT_NEAR(shen_hedrick_elkins(7.0), 1.0, 1e-12);
+}
+
+// A4: Nadal through the contact law. The left wheel of the Shinkansen profile is put
+// on its 70° flange face (single-point contact), with a positive angle of attack
+// (ψ = 0.02 rad) so the flange slides downwards relative to the rail and the
+// saturated creep force on the wheel acts up the flange: the climbing limit.
+// Q/P must equal (tan γ − μ)/(1 + μ tan γ): 1.342 at 70°, μ = 0.3; tolerance 1e-3.
+TEST(ContactValidation, A4NadalOnTheFlange) {
+  for (double mu : {0.30, 0.36}) {
+    WheelRailParameters p;
+    p.friction = mu;
+    auto table = ContactGeometryTable::build(make_shinkansen_arc_wheel(), make_jis60_rail(), TrackGauge{}, p);
+    const double d_y = table.flangeway_clearance() + 0.002;
+    ContactGeometry g;
+    table.lookup(d_y, g);
+    ASSERT_TRUE(g[kFlangeZone].exists);
+    ASSERT_FALSE(g[kTreadZone].exists && g[kTreadZone].rise > g[kFlangeZone].rise - 2e-4);
+    WheelRailContact contact(std::move(table), p);
+    WheelRailKinematics k;
+    k.d_y = d_y;
+    k.d_z = g[kFlangeZone].rise - 1e-4;  // 0.1 mm vertical approach on the flange only
+    k.speed = 10.0;
+    k.spin = k.speed / g[kFlangeZone].rolling_radius;  // no longitudinal creep at the flange
+    k.yaw = 0.02;
+    k.side = +1;
+    WheelRailForces f;
+    contact.evaluate(k, f);
+    ASSERT_TRUE(f.flange_contact);
+    EXPECT_EQ(f.normal_force[kTreadZone], 0.0);
+    const double gamma = g[kFlangeZone].contact_angle;
+    const double nadal_at_gamma = (std::tan(gamma) - mu) / (1 + mu * std::tan(gamma));
+    const double nadal_70 = (std::tan(70 * M_PI / 180) - mu) / (1 + mu * std::tan(70 * M_PI / 180));
+    const double ratio = f.rail_lateral_force / f.rail_vertical_force;
+    std::printf("A4 mu=%.2f: gamma = %.3f deg, Q/P = %.4f, Nadal(70) = %.4f\n", mu, gamma * 180 / M_PI, ratio, nadal_70);
+    EXPECT_NEAR(ratio, nadal_at_gamma, 1e-3);
+    EXPECT_NEAR(ratio, mu == 0.30 ? 1.342 : 1.200, 1e-3);
+    // The mirrored right wheel gives the same Q/P.
+    k.side = -1;
+    k.yaw = -0.02;
+    WheelRailForces right;
+    contact.evaluate(k, right);
+    EXPECT_NEAR(right.rail_lateral_force / right.rail_vertical_force, ratio, 1e-12);
+  }
+}
+
+// Static load: δ_Z from static_vertical_approach carries the load (relative 1e-6).
+TEST(ContactValidation, StaticVerticalApproachCarriesLoad) {
+  WheelRailContact contact(ContactGeometryTable::build(make_shinkansen_arc_wheel(), make_jis60_rail(), TrackGauge{},
+                                                       WheelRailParameters{}),
+                           WheelRailParameters{});
+  const double load = 60e3;
+  WheelRailKinematics k;
+  k.d_z = -contact.static_vertical_approach(load);
+  WheelRailForces f;
+  contact.evaluate(k, f);
+  std::printf("static: delta_Z = %.4f mm at %.0f N\n", -k.d_z * 1e3, load);
+  EXPECT_NEAR(f.vertical, load, 1e-6 * load);
+  EXPECT_GT(-k.d_z, 0.05e-3);
+  EXPECT_LT(-k.d_z, 0.12e-3);
+}
+
+namespace {
+const ContactGeometryTable& derail_table() {
+  static const ContactGeometryTable t =
+      ContactGeometryTable::build(make_shinkansen_arc_wheel(), make_jis60_rail(), TrackGauge{}, WheelRailParameters{});
+  return t;
+}
+}  // namespace
+
+// Post-derailment, MODEL.md §5: a wheel resting on the slab at 1 mm penetration, at
+// rest, gives k·δ (exact to 1e-9 relative: no friction at zero slip).
+TEST(ContactValidation, PostDerailmentSlabSpring) {
+  PostDerailmentContact c(derail_table());
+  WheelRailKinematics k;
+  k.d_y = 0.15;  // well beyond the rail on the field side
+  double lowest = 1;
+  for (double e = derail_table().wheel_back_face(); e < derail_table().wheel_rim_face(); e += 1e-4)
+    lowest = std::min(lowest, derail_table().wheel_height(e));
+  k.d_z = c.parameters().slab_top - lowest - 1e-3;
+  WheelRailForces f;
+  c.evaluate(k, f);
+  EXPECT_NEAR(f.vertical, c.parameters().stiffness * 1e-3, 1e-3 * c.parameters().stiffness * 1e-3);
+  EXPECT_NEAR(f.lateral, 0.0, 1e-6);
+  EXPECT_FALSE(f.normal_force[kFlangeZone] > 0);
+}
+
+// Drop test: the effective mass falls on the slab at 1 m/s; the rebound speed over
+// the impact speed must equal the set restitution 0.3 (tolerance 0.01, time step).
+TEST(ContactValidation, PostDerailmentRestitution) {
+  PostDerailmentContact c(derail_table());
+  const double m = c.parameters().effective_mass;
+  WheelRailKinematics k;
+  k.d_y = 0.15;
+  double lowest = 1;
+  for (double e = derail_table().wheel_back_face(); e < derail_table().wheel_rim_face(); e += 1e-4)
+    lowest = std::min(lowest, derail_table().wheel_height(e));
+  const double touch = c.parameters().slab_top - lowest;
+  k.d_z = touch + 1e-4;
+  k.d_z_rate = -1.0;
+  WheelRailForces f;
+  const double dt = 2e-7;
+  bool touched = false;
+  for (int step = 0; step < 200000; ++step) {
+    c.evaluate(k, f);
+    if (f.in_contact) touched = true;
+    k.d_z_rate += dt * f.vertical / m;  // semi-implicit Euler, no gravity
+    k.d_z += dt * k.d_z_rate;
+    if (touched && k.d_z > touch + 1e-5) break;
+  }
+  std::printf("drop test: restitution %.4f (set %.2f), damping %.4g N s/m\n", k.d_z_rate, c.parameters().restitution,
+              c.damping());
+  EXPECT_NEAR(k.d_z_rate / 1.0, 0.3, 0.01);
+}
+
+// Lateral impact: the back face of a field-side derailed wheel pushed 1 mm into the
+// rail's field side, wheel well below the rail top: the smaller penetration is lateral.
+TEST(ContactValidation, PostDerailmentLateralImpactOnRailSide) {
+  const auto& t = derail_table();
+  PostDerailmentContact c(t);
+  const double rail_right = t.rail_centreline() - t.nominal_half_spacing() + c.parameters().rail_head_width / 2;
+  WheelRailKinematics k;
+  k.d_y = rail_right - t.wheel_back_face() - 1e-3;
+  k.d_z = -0.1;
+  WheelRailForces f;
+  c.evaluate(k, f);
+  EXPECT_NEAR(f.lateral, c.parameters().stiffness * 1e-3, 1e-3 * c.parameters().stiffness * 1e-3);
+  EXPECT_NEAR(f.rail_lateral_force, -f.lateral, 1e-9);
+}
