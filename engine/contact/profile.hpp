@@ -54,7 +54,7 @@ class Profile {
   double taping_line_ = 0.0;
 };
 
-/// Parametric profiles shipped with the program (documented in docs/model.md).
+/// Parametric profiles shipped with the program (documented in docs/model-contact.md).
 /// JIS 60 kg rail head (three-arc construction after UIC60, see MODEL.md §3).
 Profile make_jis60_rail();
 /// Shinkansen arc-tread wheel (flange height 30 mm, flange angle 70°).
