@@ -1,2 +1,152 @@
-// quakerail command line (being built).
-int main() { return 0; }
+// quakerail: dynamic interaction of a high-speed train and a railway structure
+// during an earthquake, including derailment.
+//
+// Exit codes: 0 success, 1 the simulation failed, 2 bad input.
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+#include "common/error.hpp"
+#include "output/run_directory.hpp"
+#include "scene/document.hpp"
+#include "scene/schema.hpp"
+#include "solver/model.hpp"
+#include "solver/simulation.hpp"
+#include "vehicle/modes.hpp"
+
+namespace {
+
+constexpr int kExitSuccess = 0;
+constexpr int kExitSimulationFailed = 1;
+constexpr int kExitBadInput = 2;
+
+/// A progress bar only for a person at a terminal (none in CI or when piped).
+class ProgressBar {
+ public:
+  explicit ProgressBar(bool quiet)
+      : enabled_(!quiet && isatty(fileno(stderr)) && std::getenv("CI") == nullptr) {}
+  void operator()(double fraction) {
+    if (!enabled_) return;
+    const int width = 40, filled = static_cast<int>(fraction * width);
+    std::fprintf(stderr, "\r[%.*s%*s] %5.1f%%", filled, "########################################",
+                 width - filled, "", 100.0 * fraction);
+    if (fraction >= 1.0) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  }
+
+ private:
+  bool enabled_;
+};
+
+std::vector<quakerail::scene::Override> parse_overrides(const std::vector<std::string>& sets) {
+  std::vector<quakerail::scene::Override> out;
+  for (const auto& s : sets) out.push_back(quakerail::scene::parse_override(s));
+  return out;
+}
+
+std::string default_run_directory(const std::string& scene) {
+  return (std::filesystem::path("runs") / std::filesystem::path(scene).stem()).string();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"quakerail: a high-speed train on a railway structure during an earthquake, "
+               "including derailment.\nExit codes: 0 success, 1 simulation failed, 2 bad input."};
+  app.require_subcommand(1);
+
+  std::string scene_path, out_dir, solver_name = "modal";
+  std::vector<std::string> sets;
+  bool quiet = false;
+
+  CLI::App* run = app.add_subcommand("run", "Run a scene and write a run directory (summary.json, events.csv, timeseries.csv).");
+  run->add_option("scene", scene_path, "Scene file (XML)")->required();
+  run->add_option("--out", out_dir, "Run directory (default: runs/<scene name>)");
+  run->add_option("--set", sets, "Override a scene value: PATH=VALUE (see docs/scene-format.md); repeatable");
+  run->add_option("--solver", solver_name, "Solver")->check(CLI::IsMember({"modal"}));
+  run->add_flag("--quiet", quiet, "No progress bar and no summary on the terminal");
+
+  CLI::App* check = app.add_subcommand("check", "Validate a scene (read, include, check units and ranges, compile) without running it.");
+  check->add_option("scene", scene_path, "Scene file (XML)")->required();
+  check->add_option("--set", sets, "Override a scene value: PATH=VALUE; repeatable");
+
+  CLI::App* modes = app.add_subcommand("modes", "Print the suspension modes of the scene's train (wheelsets held).");
+  modes->add_option("scene", scene_path, "Scene file (XML)")->required();
+  modes->add_option("--set", sets, "Override a scene value: PATH=VALUE; repeatable");
+
+  app.add_subcommand("schema", "Print the scene format reference (Markdown), generated from the schema.");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitSuccess : kExitBadInput;
+  }
+
+  if (app.got_subcommand("schema")) {
+    std::cout << quakerail::scene::schema_markdown();
+    return kExitSuccess;
+  }
+
+  try {
+    const auto overrides = parse_overrides(sets);
+    const quakerail::scene::Node scene = quakerail::scene::read_scene(scene_path, overrides);
+    const quakerail::solver::Model model = quakerail::solver::compile(scene);
+    if (app.got_subcommand("modes")) {
+      std::cout << "frequency [Hz]  dominant motions (share of kinetic energy)\n";
+      for (const auto& m : quakerail::vehicle::suspension_modes(model.train))
+        std::printf("%14.3f  %s\n", m.frequency, m.description.c_str());
+      return kExitSuccess;
+    }
+    if (app.got_subcommand("check")) {
+      std::cout << scene_path << ": ok (" << model.train.cars << " car(s), " << model.train.dof_count
+                << " DOF, " << model.solver.duration << " s at dt = " << model.solver.time_step << " s)\n";
+      return kExitSuccess;
+    }
+
+    if (out_dir.empty()) out_dir = default_run_directory(scene_path);
+    quakerail::output::RunInfo info;
+    for (int i = 0; i < argc; ++i) info.command_line += (i ? " " : "") + std::string(argv[i]);
+    info.overrides = sets;
+    info.solver = solver_name;
+
+    quakerail::solver::Simulation simulation(model);
+    ProgressBar bar(quiet);
+    const quakerail::solver::RunResult result = simulation.run([&](double f) { bar(f); });
+    quakerail::output::write_run_directory(out_dir, simulation, result, info);
+
+    if (!quiet) {
+      std::cout << "run directory: " << out_dir << "\n"
+                << "simulated " << result.simulated_time << " s in " << result.wall_time << " s wall time ("
+                << (result.wall_time > 0 ? result.simulated_time / result.wall_time : 0.0)
+                << "x real time), " << result.steps << " steps, "
+                << (result.steps ? double(result.iterations) / result.steps : 0.0) << " iterations per step\n";
+      int shown = 0;
+      for (const auto& e : simulation.events()) {
+        if (e.kind == "flange-contact" || e.kind == "flange-contact-end" || e.kind == "wheel-landing") continue;
+        if (++shown > 20) break;
+        std::cout << "  t = " << e.time << " s  " << e.kind << "  car " << e.car << " wheelset " << e.wheelset << " "
+                  << e.wheel << (e.side.empty() ? "" : " (" + e.side + " side)") << "\n";
+      }
+    }
+    if (result.status == quakerail::solver::RunStatus::Failed) {
+      std::cerr << "quakerail: " << result.message << "\n"
+                << "quakerail: results up to the failure are in " << out_dir << " (summary status: failed)\n";
+      return kExitSimulationFailed;
+    }
+    return kExitSuccess;
+  } catch (const quakerail::InputError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const quakerail::SimulationError& e) {
+    std::cerr << "quakerail: " << e.what() << "\n";
+    return kExitSimulationFailed;
+  } catch (const std::exception& e) {
+    std::cerr << "quakerail: internal error: " << e.what() << "\n";
+    return kExitSimulationFailed;
+  }
+}

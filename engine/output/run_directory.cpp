@@ -1,0 +1,83 @@
+#include "output/run_directory.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "common/constants.hpp"
+
+namespace quakerail::output {
+
+using nlohmann::json;
+
+std::string summary_json(const solver::Simulation& sim, const solver::RunResult& r, const RunInfo& info) {
+  const solver::Model& m = sim.model();
+  json j;
+  j["status"] = r.status == solver::RunStatus::Completed ? "completed" : "failed";
+  if (r.status == solver::RunStatus::Failed) {
+    j["error"] = {{"message", r.message}, {"time", r.failure_time}, {"place", r.failure_place}};
+  }
+  j["scene"] = {{"file", m.scene_file}, {"name", m.scene_name}};
+  j["command"] = info.command_line;
+  j["overrides"] = info.overrides;
+  j["solver"] = {{"method", info.solver},
+                 {"time_step_s", m.solver.time_step},
+                 {"duration_s", m.solver.duration},
+                 {"tolerance", m.solver.tolerance},
+                 {"max_iterations", m.solver.max_iterations},
+                 {"max_subdivisions", m.solver.max_subdivisions}};
+  j["train"] = {{"cars", m.train.cars},
+                {"dof", m.train.dof_count},
+                {"speed_m_per_s", m.train.speed},
+                {"speed_km_per_h", m.train.speed * 3.6},
+                {"contact_half_spacing_m", m.train.half_spacing},
+                {"field_limit_m", m.track.field_limit},
+                {"gauge_limit_m", m.track.gauge_limit}};
+  j["excitation"] = {{"lateral", m.ground.lateral.description()}, {"vertical", m.ground.vertical.description()}};
+  j["run"] = {{"simulated_time_s", r.simulated_time},
+              {"wall_time_s", r.wall_time},
+              {"steps", r.steps},
+              {"iterations", r.iterations},
+              {"mean_iterations_per_step", r.steps > 0 ? double(r.iterations) / r.steps : 0.0},
+              {"max_iterations_in_a_step", r.max_iterations_in_a_step},
+              {"subdivided_steps", r.subdivided_steps},
+              {"real_time_factor", r.wall_time > 0 ? r.simulated_time / r.wall_time : 0.0}};
+  json events = json::array();
+  json first_derailment = nullptr;
+  for (const auto& e : sim.events()) {
+    events.push_back({{"time_s", e.time}, {"kind", e.kind}, {"car", e.car}, {"wheelset", e.wheelset},
+                      {"wheel", e.wheel}, {"side", e.side}, {"value", e.value}, {"unit", e.unit}});
+    if (e.kind == "derailment" && first_derailment.is_null())
+      first_derailment = {{"time_s", e.time}, {"car", e.car}, {"wheelset", e.wheelset}, {"wheel", e.wheel}, {"side", e.side}};
+  }
+  j["events"] = events;
+  j["derailed"] = !first_derailment.is_null();
+  j["first_derailment"] = first_derailment;
+  json peaks = json::array();
+  for (const auto& p : sim.peaks({".d_y", ".lift", ".derailment-coefficient", ".unloading-ratio", ".normal-force",
+                                   ".lateral-force"}))
+    peaks.push_back({{"channel", p.channel}, {"unit", p.unit}, {"value", p.value}, {"time_s", p.time}});
+  j["peaks"] = peaks;
+  return j.dump(2) + "\n";
+}
+
+void write_run_directory(const std::string& directory, const solver::Simulation& sim,
+                         const solver::RunResult& r, const RunInfo& info) {
+  namespace fs = std::filesystem;
+  fs::create_directories(directory);
+  // A previous summary must not vouch for the new, still incomplete, files.
+  std::error_code ignore;
+  fs::remove(fs::path(directory) / "summary.json", ignore);
+  sim.history().write_csv((fs::path(directory) / "timeseries.csv").string());
+  std::ostringstream ev;
+  ev << "time [s],kind,car,wheelset,wheel,side,value,unit\n";
+  ev.precision(9);
+  for (const auto& e : sim.events())
+    ev << e.time << "," << e.kind << "," << e.car << "," << e.wheelset << "," << e.wheel << "," << e.side << ","
+       << e.value << "," << e.unit << "\n";
+  write_file_atomically((fs::path(directory) / "events.csv").string(), ev.str());
+  write_file_atomically((fs::path(directory) / "summary.json").string(), summary_json(sim, r, info));
+}
+
+}  // namespace quakerail::output

@@ -1,0 +1,25 @@
+#pragma once
+// The results of a run on disk: summary.json, events.csv, timeseries.csv.
+#include <string>
+#include <vector>
+
+#include "solver/simulation.hpp"
+
+namespace quakerail::output {
+
+struct RunInfo {
+  std::string command_line;
+  std::vector<std::string> overrides;
+  std::string solver = "modal";
+};
+
+/// Writes the run directory (created if needed). Every file is written to a
+/// temporary name and renamed; summary.json comes last and says whether the
+/// run completed or failed.
+void write_run_directory(const std::string& directory, const solver::Simulation& simulation,
+                         const solver::RunResult& result, const RunInfo& info);
+
+/// The summary as JSON text (also used by tests).
+std::string summary_json(const solver::Simulation& simulation, const solver::RunResult& result, const RunInfo& info);
+
+}  // namespace quakerail::output

@@ -1,0 +1,54 @@
+#include "output/time_history.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+namespace quakerail::output {
+
+TimeHistory::TimeHistory(std::vector<Channel> channels, size_t capacity_rows)
+    : channels_(std::move(channels)), data_(channels_.size() * capacity_rows, 0.0), capacity_(capacity_rows) {}
+
+double* TimeHistory::append_row() {
+  if (rows_ >= capacity_) return nullptr;
+  return &data_[rows_++ * channels_.size()];
+}
+
+int TimeHistory::channel_index(const std::string& name) const {
+  for (size_t i = 0; i < channels_.size(); ++i)
+    if (channels_[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+  const std::string temporary = path + ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write '" + temporary + "'");
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error("failed writing '" + temporary + "'");
+  }
+  std::filesystem::rename(temporary, path);
+}
+
+void TimeHistory::write_csv(const std::string& path) const {
+  const std::string temporary = path + ".tmp";
+  {
+    std::FILE* f = std::fopen(temporary.c_str(), "wb");
+    if (!f) throw std::runtime_error("cannot write '" + temporary + "'");
+    for (size_t c = 0; c < channels_.size(); ++c)
+      std::fprintf(f, "%s%s [%s]", c ? "," : "", channels_[c].name.c_str(), channels_[c].unit.c_str());
+    std::fputc('\n', f);
+    const size_t n = channels_.size();
+    for (size_t r = 0; r < rows_; ++r) {
+      for (size_t c = 0; c < n; ++c) std::fprintf(f, c ? ",%.9g" : "%.9g", data_[r * n + c]);
+      std::fputc('\n', f);
+    }
+    if (std::fclose(f) != 0) throw std::runtime_error("failed writing '" + temporary + "'");
+  }
+  std::filesystem::rename(temporary, path);
+}
+
+}  // namespace quakerail::output

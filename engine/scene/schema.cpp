@@ -1,0 +1,476 @@
+#include "scene/schema.hpp"
+
+#include <sstream>
+
+namespace quakerail::scene {
+namespace {
+
+using VT = ValueType;
+
+AttributeSpec quantity(std::string_view name, Dimension d, std::string_view default_value,
+                       std::string_view doc, double minimum = -1e300, double maximum = 1e300,
+                       bool exclusive_minimum = false) {
+  AttributeSpec a;
+  a.name = name;
+  a.type = VT::Quantity;
+  a.dimension = d;
+  a.default_value = default_value;
+  a.minimum = minimum;
+  a.maximum = maximum;
+  a.exclusive_minimum = exclusive_minimum;
+  a.doc = doc;
+  return a;
+}
+/// A quantity that must be given (no default).
+AttributeSpec required(std::string_view name, Dimension d, std::string_view doc,
+                       double minimum = -1e300, double maximum = 1e300,
+                       bool exclusive_minimum = false) {
+  AttributeSpec a = quantity(name, d, "", doc, minimum, maximum, exclusive_minimum);
+  a.required = true;
+  return a;
+}
+/// A quantity that must be > 0.
+AttributeSpec positive(std::string_view name, Dimension d, std::string_view default_value,
+                       std::string_view doc) {
+  AttributeSpec a = quantity(name, d, default_value, doc, 0.0, 1e300, true);
+  a.required = default_value.empty();
+  return a;
+}
+AttributeSpec non_negative(std::string_view name, Dimension d, std::string_view default_value,
+                           std::string_view doc) {
+  AttributeSpec a = quantity(name, d, default_value, doc, 0.0);
+  a.required = default_value.empty();
+  return a;
+}
+AttributeSpec text(std::string_view name, std::string_view default_value, std::string_view doc,
+                   bool is_required = false) {
+  AttributeSpec a;
+  a.name = name;
+  a.type = VT::String;
+  a.default_value = default_value;
+  a.required = is_required;
+  a.doc = doc;
+  return a;
+}
+AttributeSpec path(std::string_view name, std::string_view doc, bool is_required) {
+  AttributeSpec a;
+  a.name = name;
+  a.type = VT::Path;
+  a.required = is_required;
+  a.doc = doc;
+  return a;
+}
+AttributeSpec choice(std::string_view name, std::string_view choices, std::string_view default_value,
+                     std::string_view doc) {
+  AttributeSpec a;
+  a.name = name;
+  a.type = VT::Choice;
+  a.choices = choices;
+  a.default_value = default_value;
+  a.required = default_value.empty();
+  a.doc = doc;
+  return a;
+}
+AttributeSpec integer(std::string_view name, std::string_view default_value, std::string_view doc,
+                      double minimum, double maximum) {
+  AttributeSpec a;
+  a.name = name;
+  a.type = VT::Integer;
+  a.default_value = default_value;
+  a.required = default_value.empty();
+  a.minimum = minimum;
+  a.maximum = maximum;
+  a.doc = doc;
+  return a;
+}
+AttributeSpec boolean(std::string_view name, std::string_view default_value, std::string_view doc) {
+  AttributeSpec a;
+  a.name = name;
+  a.type = VT::Boolean;
+  a.default_value = default_value;
+  a.doc = doc;
+  return a;
+}
+
+// Attributes shared by every suspension element: where it sits.
+std::vector<AttributeSpec> placement(std::string_view default_height) {
+  return {
+      choice("direction", "x|y|z", "", "Direction of action in the track frame."),
+      non_negative("lateral-offset", dim::length, "0 m",
+                   "Half spacing: one element at +offset and one at −offset (one element at the "
+                   "centre when 0)."),
+      quantity("height", dim::length, default_height,
+               "Height of the element above rail top in the nominal position; the arms to the "
+               "bodies' centres of gravity follow from it."),
+  };
+}
+
+std::vector<AttributeSpec> with(std::vector<AttributeSpec> base, std::vector<AttributeSpec> more) {
+  base.insert(base.end(), more.begin(), more.end());
+  return base;
+}
+
+const std::vector<ChildSpec> kSuspensionElements = {
+    {"spring", 0, -1},          {"damper", 0, -1},         {"piecewise-spring", 0, -1},
+    {"stopper", 0, -1},         {"blowoff-damper", 0, -1}, {"maxwell-damper", 0, -1},
+    {"air-spring", 0, -1},      {"anti-roll-bar", 0, -1},
+};
+
+std::vector<ElementSpec> build_schema() {
+  std::vector<ElementSpec> s;
+  s.push_back({"scene",
+               "A simulation: one train on one track and structure under one excitation.",
+               {text("name", "", "Name of the scene, used in summaries."),
+                text("description", "", "Free text.")},
+               {{"vehicle", 1, -1},
+                {"train", 1, 1},
+                {"track", 1, 1},
+                {"structure", 0, 1},
+                {"excitation", 0, 1},
+                {"solver", 0, 1},
+                {"output", 0, 1}}});
+  s.push_back({"include",
+               "Replaced by the root element of another file (path relative to this file). "
+               "Allowed wherever the included element is allowed.",
+               {path("file", "The file to include.", true)},
+               {}});
+
+  // --- vehicle -------------------------------------------------------------
+  s.push_back({"vehicle",
+               "One car: car body, two bogies, four wheelsets (31 degrees of freedom) and the "
+               "force elements between them.",
+               {text("name", "", "Name by which <car> refers to this vehicle.", true),
+                text("description", "", "Free text, e.g. the sources of the parameters.")},
+               {{"carbody", 1, 1},
+                {"bogie", 1, 1},
+                {"wheelset", 1, 1},
+                {"wheel", 1, 1},
+                {"primary", 1, 1},
+                {"secondary", 1, 1}}});
+  s.push_back({"carbody",
+               "Car body: rigid, DOF y, z, roll, pitch, yaw.",
+               {positive("mass", dim::mass, "", "Mass."),
+                positive("ixx", dim::inertia, "", "Roll moment of inertia about the CG."),
+                positive("iyy", dim::inertia, "", "Pitch moment of inertia about the CG."),
+                positive("izz", dim::inertia, "", "Yaw moment of inertia about the CG."),
+                positive("cg-height", dim::length, "", "Centre of gravity above rail top."),
+                positive("length", dim::length, "25 m", "Body length (geometry, censor points)."),
+                positive("width", dim::length, "3.38 m", "Body width."),
+                positive("height", dim::length, "3.65 m", "Roof height above rail top.")},
+               {}});
+  s.push_back({"bogie",
+               "Bogie (truck) frame: rigid, DOF y, z, roll, pitch, yaw; two per car.",
+               {positive("mass", dim::mass, "", "Mass."),
+                positive("ixx", dim::inertia, "", "Roll moment of inertia."),
+                positive("iyy", dim::inertia, "", "Pitch moment of inertia."),
+                positive("izz", dim::inertia, "", "Yaw moment of inertia."),
+                positive("cg-height", dim::length, "", "Centre of gravity above rail top."),
+                positive("centre-distance", dim::length, "",
+                         "Distance between the two bogie centres.")},
+               {}});
+  s.push_back({"wheelset",
+               "Wheelset: rigid, DOF y, z, roll, yaw; forward speed and spin prescribed; two per "
+               "bogie.",
+               {positive("mass", dim::mass, "", "Mass."),
+                positive("ixx", dim::inertia, "", "Roll moment of inertia."),
+                positive("iyy", dim::inertia, "", "Spin moment of inertia (about the axle)."),
+                positive("izz", dim::inertia, "", "Yaw moment of inertia."),
+                positive("wheelbase", dim::length, "", "Distance between the two axles of a bogie.")},
+               {}});
+  s.push_back(
+      {"wheel",
+       "Wheel profile and its placement on the axle.",
+       {choice("profile", "shinkansen-arc|conical", "shinkansen-arc",
+               "Built-in profile: shinkansen-arc (arc tread, 70° flange) or conical (cone tread, same "
+               "flange); ignored when 'file' is given."),
+        path("file", "A SIMPACK-style wheel profile (.prw) instead of a built-in one.", false),
+        positive("conicity", dim::none, "0.05", "Tread conicity of the built-in conical profile."),
+        positive("radius", dim::length, "0.43 m", "Nominal rolling radius r0 at the taping line."),
+        positive("back-to-back", dim::length, "1.360 m", "Distance between the wheels' back faces.")},
+       {}});
+  s.push_back({"primary",
+               "Primary suspension: force elements between a bogie and a wheelset, repeated at "
+               "every axle box (per side when lateral-offset > 0).",
+               {},
+               kSuspensionElements});
+  s.push_back({"secondary",
+               "Secondary suspension: force elements between the car body and a bogie, repeated "
+               "at every bogie (per side when lateral-offset > 0).",
+               {},
+               kSuspensionElements});
+  s.push_back({"spring",
+               "Linear spring.",
+               with(placement(""), {non_negative("stiffness", dim::stiffness, "", "Stiffness.")}),
+               {}});
+  s.push_back({"damper",
+               "Linear viscous damper.",
+               with(placement(""), {non_negative("damping", dim::damping, "", "Damping coefficient.")}),
+               {}});
+  s.push_back({"piecewise-spring",
+               "Nonlinear spring: force against deflection from a table of <point>s (linear "
+               "interpolation, linear extrapolation of the end segments).",
+               placement(""),
+               {{"point", 2, -1}}});
+  s.push_back({"point",
+               "One point of a force–deflection table.",
+               {required("deflection", dim::length, "Deflection (extension positive)."),
+                required("force", dim::force, "Force (tension positive).")},
+               {}});
+  s.push_back({"stopper",
+               "Bump stop: no force inside ±gap, linear stiffness beyond it.",
+               with(placement(""),
+                    {non_negative("gap", dim::length, "", "Free play on either side."),
+                     positive("stiffness", dim::stiffness, "", "Stiffness once the gap is closed.")}),
+               {}});
+  s.push_back({"blowoff-damper",
+               "Two-stage damper: damping c1 up to the blow-off force, c2 beyond.",
+               with(placement(""),
+                    {positive("damping", dim::damping, "", "c1, below blow-off."),
+                     non_negative("damping-after", dim::damping, "", "c2, above blow-off."),
+                     positive("blowoff-force", dim::force, "", "Force at which c1 gives way to c2.")}),
+               {}});
+  s.push_back(
+      {"maxwell-damper",
+       "Damper with a series spring (Maxwell element), e.g. the yaw damper; the damper is two-stage "
+       "(blow-off).",
+       with(placement(""),
+            {positive("series-stiffness", dim::stiffness, "", "Stiffness in series with the damper."),
+             positive("damping", dim::damping, "", "c1, below blow-off."),
+             non_negative("damping-after", dim::damping, "", "c2, above blow-off."),
+             positive("blowoff-force", dim::force, "1e12 N", "Force at which c1 gives way to c2.")}),
+       {}});
+  s.push_back({"air-spring",
+               "Air spring: three translational stiffnesses and dampings at one point per side.",
+               {non_negative("lateral-offset", dim::length, "", "Half spacing of the two air springs."),
+                quantity("height", dim::length, "", "Height above rail top."),
+                non_negative("stiffness-x", dim::stiffness, "", "Longitudinal stiffness."),
+                non_negative("stiffness-y", dim::stiffness, "", "Lateral stiffness."),
+                non_negative("stiffness-z", dim::stiffness, "", "Vertical stiffness."),
+                non_negative("damping-x", dim::damping, "0 N*s/m", "Longitudinal damping."),
+                non_negative("damping-y", dim::damping, "0 N*s/m", "Lateral damping."),
+                non_negative("damping-z", dim::damping, "0 N*s/m", "Vertical damping.")},
+               {}});
+  s.push_back({"anti-roll-bar",
+               "Torsion bar resisting the relative roll of the two bodies.",
+               {non_negative("stiffness", dim::rotational_stiffness, "", "Torsional stiffness.")},
+               {}});
+
+  // --- train ---------------------------------------------------------------
+  s.push_back({"train",
+               "The train: cars at constant speed (the longitudinal position is prescribed).",
+               {non_negative("speed", dim::velocity, "", "Constant forward speed V."),
+                quantity("start", dim::length, "0 m",
+                         "Track position of the first car's centre at t = 0.")},
+               {{"car", 1, -1}}});
+  s.push_back({"car",
+               "One car of the train, from the front.",
+               {text("vehicle", "", "Name of the <vehicle> (default: the only one)."),
+                integer("count", "1", "Number of identical consecutive cars.", 1, 64),
+                positive("spacing", dim::length, "25 m", "Distance between consecutive car centres.")},
+               {}});
+
+  // --- track ---------------------------------------------------------------
+  s.push_back({"track",
+               "Straight track: rails, gauge, irregularity.",
+               {positive("gauge", dim::length, "1.435 m", "Track gauge."),
+                positive("gauge-depth", dim::length, "14 mm", "Depth below rail top at which the gauge is measured."),
+                quantity("rail-inclination", dim::none, "0.025", "Rail cant (1:40 = 0.025).", 0.0, 0.1)},
+               {{"rail", 0, 1},
+                {"wheel-rail", 0, 1},
+                {"track-structure", 0, 1},
+                {"irregularity", 0, -1}}});
+  s.push_back({"rail",
+               "Rail profile.",
+               {choice("profile", "jis60", "jis60", "Built-in profile: jis60; ignored when 'file' is given."),
+                path("file", "A SIMPACK-style rail profile (.prr) instead of the built-in one.", false)},
+               {}});
+  s.push_back(
+      {"wheel-rail",
+       "Wheel–rail contact laws (MODEL.md §3–4).",
+       {positive("young-modulus", dim::pressure, "206 GPa", "E of wheel and rail steel."),
+        quantity("poisson-ratio", dim::none, "0.3", "ν of wheel and rail steel.", 0.0, 0.5),
+        non_negative("friction", dim::none, "0.3", "Friction coefficient μ (creep saturation)."),
+        non_negative("normal-damping", dim::damping, "0 N*s/m", "Viscous damping on the normal approach."),
+        positive("field-limit", dim::length, "7 cm",
+                 "u_F: derailment towards the field side when d_y > u_F."),
+        quantity("gauge-limit", dim::length, "-7 cm",
+                 "u_G: derailment towards the gauge side when d_y < u_G (negative).", -1.0, 0.0)},
+       {}});
+  s.push_back(
+      {"track-structure",
+       "Cross-section the wheels land on after derailment (MODEL.md §5).",
+       {quantity("slab-height", dim::length, "-0.2 m", "Slab (track bed) top relative to rail top.", -2.0, 0.0),
+        positive("rail-height", dim::length, "174 mm", "Rail height."),
+        positive("rail-head-width", dim::length, "65 mm", "Rail head width."),
+        positive("stiffness", dim::stiffness, "5e8 N/m", "Penalty stiffness of wheel on track structure (assumed)."),
+        quantity("restitution", dim::none, "0.3", "Coefficient of restitution of the impact (assumed).", 0.0, 1.0, true),
+        non_negative("friction", dim::none, "0.3", "Coulomb friction on the track structure.")},
+       {}});
+  s.push_back({"irregularity",
+               "A sinusoidal track irregularity of both rails.",
+               {choice("direction", "lateral|vertical", "", "Direction of the irregularity."),
+                non_negative("amplitude", dim::length, "", "Amplitude."),
+                positive("wavelength", dim::length, "", "Wavelength along the track."),
+                quantity("phase", dim::angle, "0 rad", "Phase at track position 0.")},
+               {}});
+
+  // --- structure -----------------------------------------------------------
+  s.push_back({"structure",
+               "Railway structure. 'rigid': the rails move exactly with the ground (the limit "
+               "with no structural modes).",
+               {choice("kind", "rigid", "rigid", "Kind of structure.")},
+               {}});
+
+  // --- excitation ----------------------------------------------------------
+  s.push_back({"excitation",
+               "Base acceleration of the ground in the track frame.",
+               {},
+               {{"lateral", 0, 1}, {"vertical", 0, 1}}});
+  for (std::string_view direction : {"lateral", "vertical"}) {
+    s.push_back({direction,
+                 direction == "lateral" ? "Lateral (transverse) ground acceleration, left positive."
+                                        : "Vertical ground acceleration, up positive.",
+                 {},
+                 {{"sine", 0, 1}, {"record", 0, 1}}});
+  }
+  s.push_back({"sine",
+               "a(t) = A·sin(2π f (t − start) + phase) for N waves from 'start'.",
+               {positive("frequency", dim::frequency, "", "Frequency f."),
+                required("amplitude", dim::acceleration, "Amplitude A (may be written in g)."),
+                positive("waves", dim::none, "", "Number of waves N."),
+                non_negative("start", dim::time, "0 s", "Start time."),
+                quantity("phase", dim::angle, "0 rad", "Phase.")},
+               {}});
+  s.push_back(
+      {"record",
+       "An acceleration record from a file (linear between samples).",
+       {path("file", "Record file (relative to the scene file).", true),
+        choice("format", "auto|two-column|single-column|at2", "auto", "File format."),
+        choice("unit", "g|m/s^2|file", "file",
+               "Unit of the values ('file': as the file's header says)."),
+        quantity("scale", dim::none, "1", "Scale factor."),
+        non_negative("start", dim::time, "0 s", "Time of the first sample."),
+        non_negative("step", dim::time, "0 s", "Sample step when the file gives none."),
+        boolean("honour-header-count", "true",
+                "Read exactly the number of points the header states (ignore padding).")},
+       {}});
+
+  // --- solver and output ---------------------------------------------------
+  s.push_back({"solver",
+               "Time integration.",
+               {choice("method", "modal", "modal", "Solver: modal (the paper's formulation: Newmark-β with iteration)."),
+                positive("duration", dim::time, "10 s", "Simulated time."),
+                quantity("time-step", dim::time, "1e-4 s", "Time step Δt.", 0.0, 0.1, true),
+                positive("tolerance", dim::none, "1e-7", "Convergence tolerance of the iteration (relative change)."),
+                integer("max-iterations", "50", "Iterations per step before the step is subdivided.", 2, 1000),
+                integer("max-subdivisions", "6", "Times a step may be halved before the run fails.", 0, 20)},
+               {}});
+  s.push_back({"output",
+               "What to record.",
+               {positive("rate", dim::frequency, "1000 Hz", "Sampling rate of the time histories."),
+                text("channels", "bodies wheels ground solver",
+                     "Channel groups: bodies (all DOF), wheels (contact quantities per wheel), "
+                     "ground (excitation), solver (iterations).")},
+               {}});
+  return s;
+}
+
+}  // namespace
+
+const AttributeSpec* ElementSpec::find_attribute(std::string_view n) const {
+  for (const auto& a : attributes)
+    if (a.name == n) return &a;
+  return nullptr;
+}
+const ChildSpec* ElementSpec::find_child(std::string_view n) const {
+  for (const auto& c : children)
+    if (c.element == n) return &c;
+  return nullptr;
+}
+
+const std::vector<ElementSpec>& scene_schema() {
+  static const std::vector<ElementSpec> schema = build_schema();
+  return schema;
+}
+
+const ElementSpec* find_element(std::string_view name) {
+  for (const auto& e : scene_schema())
+    if (e.name == name) return &e;
+  return nullptr;
+}
+
+namespace {
+std::string type_name(const AttributeSpec& a) {
+  switch (a.type) {
+    case VT::Quantity:
+      return a.dimension == dim::none ? "number" : describe(a.dimension).substr(describe(a.dimension).find(' ') + 1) + " (" + a.dimension.to_string() + ")";
+    case VT::Integer: return "integer";
+    case VT::Boolean: return "true/false";
+    case VT::String: return "text";
+    case VT::Path: return "file path";
+    case VT::Choice: return "one of " + std::string(a.choices);
+  }
+  return "";
+}
+std::string range_text(const AttributeSpec& a) {
+  if (a.type != VT::Quantity && a.type != VT::Integer) return "";
+  std::ostringstream o;
+  const bool has_min = a.minimum > -1e299, has_max = a.maximum < 1e299;
+  if (has_min) o << (a.exclusive_minimum ? "> " : "≥ ") << a.minimum;
+  if (has_min && has_max) o << ", ";
+  if (has_max) o << "≤ " << a.maximum;
+  return o.str();
+}
+}  // namespace
+
+std::string schema_markdown() {
+  std::ostringstream o;
+  o << "# Scene format\n\n"
+       "<!-- Generated by `quakerail schema` from engine/scene/schema.cpp; do not edit by hand. -->\n\n"
+       "A scene is an XML file whose root element is `<scene>`. Every element and attribute "
+       "below is checked: unknown elements and attributes are errors, required values must be "
+       "given, and every quantity is checked for its unit and range. Values may carry units "
+       "(`300 km/h`, `3.8 m/s^2`, `0.4 g`, `7 cm`, `1 Hz`, `37.2 t`, `16.9 tonf`, `20 kN*s/m`, "
+       "`107.6 t*m^2`); a bare number is taken in SI. Units combine with `*`, `/` and `^n`.\n\n"
+       "Any element may be replaced by `<include file=\"...\"/>`, which reads the root element "
+       "of another file (path relative to the including file), e.g. a vehicle shared by "
+       "several scenes.\n\n"
+       "`quakerail run SCENE --set PATH=VALUE` overrides a value without editing the file. "
+       "PATH names elements from the root's children down, separated by `.`, and ends with the "
+       "attribute: `excitation.lateral.sine.amplitude=1.5m/s^2`. An element that occurs more "
+       "than once is chosen by its 1-based position, `vehicle[1].secondary.spring[2].stiffness`, "
+       "or by its `name`, `vehicle[shinkansen].carbody.mass`.\n\n"
+       "Frames: x along the track in the direction of travel, y lateral to the left, z up "
+       "(see docs/notation.md).\n\n";
+  for (const auto& e : scene_schema()) {
+    o << "## `<" << e.name << ">`\n\n" << e.doc << "\n\n";
+    if (!e.attributes.empty()) {
+      o << "| attribute | type | default | range | description |\n|---|---|---|---|---|\n";
+      for (const auto& a : e.attributes) {
+        o << "| `" << a.name << "` | " << type_name(a) << " | "
+          << (a.required ? "**required**" : (a.default_value.empty() ? "—" : "`" + std::string(a.default_value) + "`"))
+          << " | " << range_text(a) << " | " << a.doc << " |\n";
+      }
+      o << "\n";
+    }
+    if (!e.children.empty()) {
+      o << "Children: ";
+      bool first = true;
+      for (const auto& c : e.children) {
+        if (!first) o << ", ";
+        first = false;
+        o << "`<" << c.element << ">` ";
+        if (c.max_count < 0)
+          o << (c.min_count > 0 ? "(" + std::to_string(c.min_count) + " or more)" : "(any number)");
+        else if (c.min_count == c.max_count)
+          o << "(exactly " << c.min_count << ")";
+        else
+          o << "(" << c.min_count << "–" << c.max_count << ")";
+      }
+      o << ".\n\n";
+    }
+  }
+  return o.str();
+}
+
+}  // namespace quakerail::scene

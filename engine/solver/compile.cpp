@@ -1,0 +1,155 @@
+#include <cmath>
+
+#include "contact/post_derailment.hpp"
+#include "solver/model.hpp"
+#include "vehicle/build_train.hpp"
+
+namespace quakerail::solver {
+namespace {
+
+contact::Profile wheel_profile(const scene::Node& wheel) {
+  if (wheel.given("file")) return contact::read_simpack_profile(wheel.path("file"));
+  if (wheel.text("profile") == "conical") return contact::make_conical_wheel(wheel.number("conicity"));
+  return contact::make_shinkansen_arc_wheel();
+}
+
+contact::Profile rail_profile(const scene::Node* rail) {
+  if (rail && rail->given("file")) return contact::read_simpack_profile(rail->path("file"));
+  return contact::make_jis60_rail();
+}
+
+/// The schema's defaults for an optional element that the scene leaves out.
+const scene::Node& optional_child(const scene::Node& parent, const char* name, scene::Node& storage) {
+  if (const scene::Node* c = parent.child(name)) return *c;
+  storage = scene::default_node(name);
+  return storage;
+}
+
+excitation::AccelerationHistory history_of(const scene::Node* direction) {
+  if (!direction) return {};
+  if (const scene::Node* sine = direction->child("sine"))
+    return excitation::make_sine(sine->number("frequency"), sine->number("amplitude"), sine->number("waves"),
+                                 sine->number("start"), sine->number("phase"));
+  if (const scene::Node* record = direction->child("record")) {
+    excitation::RecordOptions o;
+    const std::string& format = record->text("format");
+    o.format = format == "two-column"      ? excitation::RecordFormat::TwoColumn
+               : format == "single-column" ? excitation::RecordFormat::SingleColumn
+               : format == "at2"           ? excitation::RecordFormat::PeerAt2
+                                           : excitation::RecordFormat::Automatic;
+    const std::string& unit = record->text("unit");
+    o.unit_to_si = unit == "g" ? 9.80665 : unit == "m/s^2" ? 1.0 : 0.0;
+    o.scale = record->number("scale");
+    o.start = record->number("start");
+    o.step = record->number("step");
+    o.honour_header_count = record->boolean("honour-header-count");
+    return excitation::read_record(record->path("file"), o);
+  }
+  throw direction->error("expected a <sine> or a <record>");
+}
+
+}  // namespace
+
+Model compile(const scene::Node& scene) {
+  Model m;
+  m.scene_file = scene.where().file;
+  m.scene_name = scene.text("name");
+
+  // Contact geometry: one wheel profile for the whole train.
+  const scene::Node& track = *scene.child("track");
+  const auto vehicles = scene.children("vehicle");
+  const scene::Node& first_vehicle =
+      vehicle::vehicle_for_car(scene, *scene.child("train")->children("car").front());
+  const scene::Node& wheel = *first_vehicle.child("wheel");
+  for (const scene::Node* v : vehicles) {
+    const scene::Node& w = *v->child("wheel");
+    if (w.text("profile") != wheel.text("profile") || w.given("file") != wheel.given("file") ||
+        (w.given("file") && w.path("file") != wheel.path("file")) ||
+        w.number("back-to-back") != wheel.number("back-to-back") || w.number("radius") != wheel.number("radius"))
+      throw w.error("all vehicles of a train must use the same wheel (profile, radius, back-to-back)");
+  }
+  contact::TrackGauge gauge;
+  gauge.gauge = track.number("gauge");
+  gauge.gauge_depth = track.number("gauge-depth");
+  gauge.rail_inclination = track.number("rail-inclination");
+  gauge.back_to_back = wheel.number("back-to-back");
+  gauge.nominal_rolling_radius = wheel.number("radius");
+  if (gauge.back_to_back >= gauge.gauge)
+    throw wheel.error("back-to-back", "expected a back-to-back distance smaller than the track gauge");
+
+  scene::Node wheel_rail_storage, structure_storage;
+  const scene::Node& wr = optional_child(track, "wheel-rail", wheel_rail_storage);
+  contact::WheelRailParameters parameters;
+  parameters.young_modulus = wr.number("young-modulus");
+  parameters.poisson_ratio = wr.number("poisson-ratio");
+  parameters.friction = wr.number("friction");
+  parameters.normal_damping = wr.number("normal-damping");
+
+  const contact::Profile wheel_shape = wheel_profile(wheel);
+  const contact::Profile rail_shape = rail_profile(track.child("rail"));
+  auto table = contact::ContactGeometryTable::build(wheel_shape, rail_shape, gauge, parameters);
+  m.track.wheel_rail = std::make_shared<contact::WheelRailContact>(std::move(table), parameters);
+  m.track.field_limit = wr.number("field-limit");
+  m.track.gauge_limit = wr.number("gauge-limit");
+
+  const scene::Node& ts = optional_child(track, "track-structure", structure_storage);
+  contact::PostDerailmentParameters section;
+  section.slab_top = ts.number("slab-height");
+  section.rail_height = ts.number("rail-height");
+  section.rail_head_width = ts.number("rail-head-width");
+  section.stiffness = ts.number("stiffness");
+  section.restitution = ts.number("restitution");
+  section.friction = ts.number("friction");
+  section.effective_mass = 0.5 * first_vehicle.child("wheelset")->number("mass");
+  // The post-derailment contact keeps a reference to the table owned by wheel_rail.
+  m.track.post_derailment = std::make_shared<contact::PostDerailmentContact>(m.track.wheel_rail->table(), section);
+
+  for (const scene::Node* i : track.children("irregularity")) {
+    Irregularity irr{i->number("amplitude"), i->number("wavelength"), i->number("phase")};
+    (i->text("direction") == "lateral" ? m.track.lateral : m.track.vertical).push_back(irr);
+  }
+
+  m.train = vehicle::build_train(scene, *m.track.wheel_rail);
+
+  if (const scene::Node* e = scene.child("excitation")) {
+    m.ground.lateral = history_of(e->child("lateral"));
+    m.ground.vertical = history_of(e->child("vertical"));
+  }
+
+  scene::Node solver_storage, output_storage;
+  const scene::Node& s = optional_child(scene, "solver", solver_storage);
+  m.solver.method = s.text("method");
+  m.solver.duration = s.number("duration");
+  m.solver.time_step = s.number("time-step");
+  m.solver.tolerance = s.number("tolerance");
+  m.solver.max_iterations = s.integer("max-iterations");
+  m.solver.max_subdivisions = s.integer("max-subdivisions");
+  if (m.solver.duration / m.solver.time_step > 2e9)
+    throw s.error("time-step", "duration / time-step is more than 2e9 steps");
+
+  const scene::Node& o = optional_child(scene, "output", output_storage);
+  m.output.rate = o.number("rate");
+  if (1.0 / m.output.rate < m.solver.time_step * (1 - 1e-9))
+    throw o.error("rate", "expected a rate no faster than one sample per time step (" +
+                              std::to_string(1.0 / m.solver.time_step) + " Hz)");
+  m.output.bodies = m.output.wheels = m.output.ground = m.output.solver = false;
+  {
+    const std::string& list = o.text("channels");
+    size_t start = 0;
+    while (start < list.size()) {
+      const size_t end = list.find_first_of(" ,", start);
+      const std::string word = list.substr(start, end == std::string::npos ? std::string::npos : end - start);
+      if (word == "bodies") m.output.bodies = true;
+      else if (word == "wheels") m.output.wheels = true;
+      else if (word == "ground") m.output.ground = true;
+      else if (word == "solver") m.output.solver = true;
+      else if (!word.empty())
+        throw o.error("channels", "unknown channel group '" + word + "'; expected bodies, wheels, ground, solver");
+      if (end == std::string::npos) break;
+      start = end + 1;
+    }
+  }
+  return m;
+}
+
+}  // namespace quakerail::solver

@@ -1,0 +1,118 @@
+#include "solver/forces.hpp"
+
+#include <cmath>
+
+#include "contact/post_derailment.hpp"
+
+namespace quakerail::solver {
+
+using vehicle::Body;
+using vehicle::kLateral;
+using vehicle::kRoll;
+using vehicle::kVertical;
+using vehicle::kYaw;
+
+Scratch::Scratch(const Model& model)
+    : generalised_force(Eigen::VectorXd::Zero(model.train.dof_count)),
+      history_trial(model.train.history_count, 0.0),
+      wheels(model.train.wheels.size()) {}
+
+void TrackModel::irregularity(const std::vector<Irregularity>& list, double x, double* value, double* slope) {
+  double v = 0.0, s = 0.0;
+  for (const Irregularity& i : list) {
+    const double k = 2.0 * 3.14159265358979323846 / i.wavelength;
+    v += i.amplitude * std::sin(k * x + i.phase);
+    s += i.amplitude * k * std::cos(k * x + i.phase);
+  }
+  *value = v;
+  *slope = s;
+}
+
+void evaluate_forces(const Model& model, double time, double dt, const Eigen::VectorXd& x,
+                     const Eigen::VectorXd& v, const State& state, Scratch& scratch) {
+  const vehicle::TrainModel& train = model.train;
+  Eigen::VectorXd& Q = scratch.generalised_force;
+
+  // 1. Excitation: the ground's acceleration loads every mass (relative coordinates).
+  const double ag_y = model.ground.lateral(time);
+  const double ag_z = model.ground.vertical(time);
+  scratch.ground_lateral = ag_y;
+  scratch.ground_vertical = ag_z;
+  Q = train.gravity_load - train.lateral_influence * ag_y - train.vertical_influence * ag_z;
+
+  // 2. Structure kinematics: a rigid structure moves with the ground, so the
+  //    rails sit at zero relative displacement (plus their irregularity).
+
+  // 3–5. Suspension elements.
+  for (const vehicle::ForceElement& e : train.elements) {
+    double deformation = 0.0, rate = 0.0;
+    for (int i = 0; i < e.row_size; ++i) {
+      deformation += e.row[i].coefficient * x[e.row[i].dof];
+      rate += e.row[i].coefficient * v[e.row[i].dof];
+    }
+    double* trial = e.history >= 0 ? &scratch.history_trial[e.history] : nullptr;
+    const double history = e.history >= 0 ? state.element_history[e.history] : 0.0;
+    const double force = vehicle::evaluate_law(e.law, deformation, rate, history, dt, trial) + e.preload;
+    for (int i = 0; i < e.row_size; ++i) Q[e.row[i].dof] -= e.row[i].coefficient * force;
+  }
+
+  // Gyroscopic moments of the spinning wheelsets.
+  for (size_t b = 0; b < train.bodies.size(); ++b) {
+    const double h = train.spin_momentum[b];
+    if (h == 0.0) continue;
+    const Body& body = train.bodies[b];
+    Q[body.dof[kRoll]] += h * v[body.dof[kYaw]];
+    Q[body.dof[kYaw]] -= h * v[body.dof[kRoll]];
+  }
+
+  // Wheel–rail (before derailment) or wheel–track (after) contact, per wheel.
+  const double r0 = train.wheel_radius, b0 = train.half_spacing, V = train.speed;
+  for (size_t w = 0; w < train.wheels.size(); ++w) {
+    const vehicle::Wheel& wheel = train.wheels[w];
+    const Body& ws = train.bodies[wheel.body];
+    const int s = wheel.side;
+    const int iy = ws.dof[kLateral], iz = ws.dof[kVertical], iroll = ws.dof[kRoll], iyaw = ws.dof[kYaw];
+    const double track_x = train.track_position(ws, time);
+    double ey, ey_slope, ez, ez_slope;
+    TrackModel::irregularity(model.track.lateral, track_x, &ey, &ey_slope);
+    TrackModel::irregularity(model.track.vertical, track_x, &ez, &ez_slope);
+
+    WheelResult& out = scratch.wheels[w];
+    contact::WheelRailKinematics& k = out.kinematics;
+    // Reference point R at (0, s·b0, −r0) from the axle: u_R = u + θ × r.
+    const double u_ry = x[iy] + r0 * x[iroll], u_ry_rate = v[iy] + r0 * v[iroll];
+    const double u_rz = x[iz] + s * b0 * x[iroll], u_rz_rate = v[iz] + s * b0 * v[iroll];
+    k.d_y = s * (u_ry - ey);
+    k.d_y_rate = s * (u_ry_rate - V * ey_slope);
+    k.d_z = u_rz - ez - wheel.static_approach;
+    k.d_z_rate = u_rz_rate - V * ez_slope;
+    k.roll = s * x[iroll];
+    k.roll_rate = s * v[iroll];
+    k.yaw = x[iyaw];
+    k.yaw_rate = v[iyaw];
+    k.speed = V;
+    k.spin = V / r0;
+    k.half_spacing = b0;
+    k.side = s;
+
+    const WheelMode mode = state.wheels[w].mode;
+    contact::WheelRailForces& f = out.forces;
+    f = contact::WheelRailForces{};
+    if (mode == WheelMode::OnRail) model.track.wheel_rail->evaluate(k, f);
+    else model.track.post_derailment->evaluate(k, f);
+
+    const double Fy = s * f.lateral, Fz = f.vertical, Fx = f.longitudinal;
+    Q[iy] += Fy;
+    Q[iz] += Fz;
+    Q[iroll] += s * f.roll_moment + s * b0 * Fz + r0 * Fy;
+    Q[iyaw] += f.yaw_moment - s * b0 * Fx;
+
+    out.on_track_structure = mode != WheelMode::OnRail && f.in_contact;
+    out.lift = std::max(0.0, -f.vertical_approach);
+    const double P = f.rail_vertical_force;
+    out.unloading_ratio = (wheel.static_load - P) / wheel.static_load;
+    out.derailment_coefficient = P > 1e-3 * wheel.static_load ? f.rail_lateral_force / P : 0.0;
+  }
+}
+
+}  // namespace quakerail::solver

@@ -1,0 +1,65 @@
+#pragma once
+// Model: everything compiled once from a scene and never changed during a
+// run (DESIGN.md "Model, state, scratch"). Many runs may share one Model.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "contact/wheel_rail.hpp"
+#include "excitation/ground_motion.hpp"
+#include "scene/document.hpp"
+#include "vehicle/train_model.hpp"
+
+namespace quakerail::contact {
+class PostDerailmentContact;
+}
+
+namespace quakerail::solver {
+
+/// A sinusoidal irregularity of both rails (MODEL.md §3: ε_y, ε_z).
+struct Irregularity {
+  double amplitude = 0.0;   ///< m
+  double wavelength = 1.0;  ///< m
+  double phase = 0.0;       ///< rad
+};
+
+struct TrackModel {
+  std::shared_ptr<const contact::WheelRailContact> wheel_rail;
+  std::shared_ptr<const contact::PostDerailmentContact> post_derailment;
+  double field_limit = 0.07;    ///< u_F (m), derailment when d_y > u_F
+  double gauge_limit = -0.07;   ///< u_G (m), derailment when d_y < u_G
+  std::vector<Irregularity> lateral, vertical;
+  /// ε(x) and dε/dx of one direction's irregularities at track position x.
+  static void irregularity(const std::vector<Irregularity>& list, double x, double* value, double* slope);
+};
+
+struct SolverSettings {
+  std::string method = "modal";
+  double duration = 10.0;       ///< s
+  double time_step = 1e-4;      ///< s
+  double tolerance = 1e-7;      ///< relative change of the iterate
+  int max_iterations = 50;
+  int max_subdivisions = 6;
+};
+
+struct OutputSettings {
+  double rate = 1000.0;  ///< Hz
+  bool bodies = true, wheels = true, ground = true, solver = true;
+};
+
+struct Model {
+  std::string scene_file;
+  std::string scene_name;
+  vehicle::TrainModel train;
+  TrackModel track;
+  excitation::GroundMotion ground;
+  SolverSettings solver;
+  OutputSettings output;
+};
+
+/// Compile phase: validates what the schema cannot (cross-references, physical
+/// consistency), builds contact tables and the train. Throws InputError with
+/// the location of the offending value.
+Model compile(const scene::Node& scene);
+
+}  // namespace quakerail::solver

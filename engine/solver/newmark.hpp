@@ -1,0 +1,77 @@
+#pragma once
+// The pure-modal solver's time integration (paper §5, MODEL.md §9):
+// Newmark-β average acceleration (β = 1/4, γ = 1/2) on M ẍ = Q(t, x, ẋ),
+// iterating on the nonlinear forces inside each step until the iterate
+// changes by less than the tolerance. The linear reference part (K_ref,
+// C_ref) sits in the factorised effective matrix only to speed convergence;
+// it cancels exactly at convergence, so the physics is all in Q.
+// A step that does not converge is halved, up to `max_subdivisions` times.
+#include <Eigen/Dense>
+#include <functional>
+#include <vector>
+
+namespace quakerail::solver {
+
+struct NewmarkSettings {
+  double time_step = 1e-4;
+  double tolerance = 1e-7;
+  int max_iterations = 50;
+  int max_subdivisions = 6;
+  /// Fixed-point iterations before switching to Newton with a numerical
+  /// Jacobian (for stiff or non-smooth forces the fixed point may stall).
+  int fixed_point_iterations = 8;
+  double beta = 0.25, gamma = 0.5;
+};
+
+/// Result of one attempted (sub)step.
+struct StepReport {
+  bool converged = false;
+  int iterations = 0;
+  int subdivisions = 0;  ///< depth reached (0 = not subdivided)
+  bool finite = true;
+};
+
+/// Generic Newmark integrator with fixed-point iteration for
+/// M ẍ + C ẋ + K x = F(t, x, ẋ) + (K x + C ẋ) where F is the total force
+/// (the K, C reference terms cancel at convergence).
+class NewmarkIntegrator {
+ public:
+  /// force(t, dt, x, v, out_Q): total generalised force at the iterate.
+  using ForceFunction = std::function<void(double, double, const Eigen::VectorXd&, const Eigen::VectorXd&,
+                                           Eigen::VectorXd&)>;
+  /// Called after each converged substep so that history variables commit.
+  using CommitFunction = std::function<void()>;
+
+  NewmarkIntegrator(Eigen::VectorXd mass_diagonal, Eigen::MatrixXd reference_damping,
+                    Eigen::MatrixXd reference_stiffness, NewmarkSettings settings);
+
+  /// Consistent initial acceleration: a = M⁻¹ Q(t, x, v).
+  void initial_acceleration(double t, const Eigen::VectorXd& x, const Eigen::VectorXd& v, Eigen::VectorXd& a,
+                            const ForceFunction& force);
+
+  /// Advances (t, x, v, a) by one time step; subdivides on non-convergence.
+  StepReport step(double& t, Eigen::VectorXd& x, Eigen::VectorXd& v, Eigen::VectorXd& a,
+                  const ForceFunction& force, const CommitFunction& commit);
+
+  const NewmarkSettings& settings() const { return settings_; }
+
+ private:
+  StepReport substep(int level, double t, Eigen::VectorXd& x, Eigen::VectorXd& v, Eigen::VectorXd& a,
+                     const ForceFunction& force);
+  StepReport advance(int level, double& t, Eigen::VectorXd& x, Eigen::VectorXd& v, Eigen::VectorXd& a,
+                     const ForceFunction& force, const CommitFunction& commit);
+
+  Eigen::VectorXd mass_;
+  Eigen::MatrixXd damping_, stiffness_;
+  NewmarkSettings settings_;
+  std::vector<Eigen::PartialPivLU<Eigen::MatrixXd>> factorised_;  // one per subdivision level
+  // Scratch, sized once.
+  std::vector<Eigen::VectorXd> saved_x_, saved_v_, saved_a_;
+  Eigen::VectorXd x_iterate_, v_iterate_, a_iterate_, x_previous_, force_, rhs_, inertia_, damping_history_;
+  // Newton fallback.
+  Eigen::MatrixXd jacobian_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> newton_lu_;
+  Eigen::VectorXd residual_, residual_perturbed_, x_perturbed_, v_perturbed_, a_perturbed_, newton_step_;
+};
+
+}  // namespace quakerail::solver

@@ -1,0 +1,251 @@
+#include "solver/simulation.hpp"
+
+#include <chrono>
+#include <cmath>
+
+namespace quakerail::solver {
+namespace {
+
+constexpr double kLiftDebounce = 0.002;  // s: contact loss shorter than this is not a lift
+
+NewmarkSettings newmark_settings(const SolverSettings& s) {
+  NewmarkSettings n;
+  n.time_step = s.time_step;
+  n.tolerance = s.tolerance;
+  n.max_iterations = s.max_iterations;
+  n.max_subdivisions = s.max_subdivisions;
+  return n;
+}
+
+Eigen::MatrixXd reference_stiffness_with_contact(const Model& m) {
+  // Add the wheels' Hertz tangent stiffness at the static load on the vertical
+  // motion of R (u_Rz = z + s·b0·roll): H ∝ δ^1.5, so dH/dδ = 1.5·P0/δ0.
+  Eigen::MatrixXd k = m.train.reference_stiffness;
+  for (const vehicle::Wheel& w : m.train.wheels) {
+    if (w.static_approach <= 0.0) continue;
+    const double kc = 1.5 * w.static_load / w.static_approach;
+    const vehicle::Body& b = m.train.bodies[w.body];
+    const int iz = b.dof[vehicle::kVertical], ir = b.dof[vehicle::kRoll];
+    const double c[2] = {1.0, w.side * m.train.half_spacing};
+    const int d[2] = {iz, ir};
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j) k(d[i], d[j]) += kc * c[i] * c[j];
+  }
+  return k;
+}
+
+}  // namespace
+
+Simulation::Simulation(const Model& model)
+    : model_(model),
+      scratch_(model),
+      integrator_(model.train.mass, model.train.reference_damping, reference_stiffness_with_contact(model),
+                  newmark_settings(model.solver)) {
+  const int n = model.train.dof_count;
+  state_.position = Eigen::VectorXd::Zero(n);
+  state_.velocity = Eigen::VectorXd::Zero(n);
+  state_.acceleration = Eigen::VectorXd::Zero(n);
+  state_.element_history.assign(model.train.history_count, 0.0);
+  state_.wheels.assign(model.train.wheels.size(), WheelState{});
+  steps_per_sample_ = std::max(1L, std::lround(1.0 / (model.output.rate * model.solver.time_step)));
+  const double sample_period = steps_per_sample_ * model.solver.time_step;
+  const size_t rows = static_cast<size_t>(std::floor(model.solver.duration / sample_period + 1e-9)) + 2;
+  history_ = output::TimeHistory(make_channels(), rows);
+  events_.reserve(4096);
+}
+
+std::vector<output::Channel> Simulation::make_channels() const {
+  std::vector<output::Channel> c{{"time", "s"}};
+  const auto& train = model_.train;
+  if (model_.output.ground) {
+    c.push_back({"ground.lateral-acceleration", "m/s^2"});
+    c.push_back({"ground.vertical-acceleration", "m/s^2"});
+  }
+  if (model_.output.bodies)
+    for (int i = 0; i < train.dof_count; ++i) c.push_back({train.dof_names[i], train.dof_units[i]});
+  if (model_.output.wheels)
+    for (const auto& w : train.wheels) {
+      c.push_back({w.name + ".d_y", "m"});
+      c.push_back({w.name + ".delta_z", "m"});
+      c.push_back({w.name + ".lift", "m"});
+      c.push_back({w.name + ".normal-force", "N"});
+      c.push_back({w.name + ".lateral-force", "N"});
+      c.push_back({w.name + ".vertical-force", "N"});
+      c.push_back({w.name + ".derailment-coefficient", "1"});
+      c.push_back({w.name + ".unloading-ratio", "1"});
+      c.push_back({w.name + ".state", "code"});
+    }
+  if (model_.output.solver) c.push_back({"solver.iterations", "1"});
+  return c;
+}
+
+void Simulation::record() {
+  double* row = history_.append_row();
+  if (!row) return;
+  int i = 0;
+  row[i++] = state_.time;
+  if (model_.output.ground) {
+    row[i++] = scratch_.ground_lateral;
+    row[i++] = scratch_.ground_vertical;
+  }
+  if (model_.output.bodies)
+    for (int d = 0; d < model_.train.dof_count; ++d) row[i++] = state_.position[d];
+  if (model_.output.wheels)
+    for (size_t w = 0; w < scratch_.wheels.size(); ++w) {
+      const WheelResult& r = scratch_.wheels[w];
+      const WheelState& ws = state_.wheels[w];
+      row[i++] = r.kinematics.d_y;
+      row[i++] = r.forces.vertical_approach;
+      row[i++] = r.lift;
+      row[i++] = r.forces.normal_force[0] + r.forces.normal_force[1];
+      row[i++] = r.forces.rail_lateral_force;
+      row[i++] = r.forces.rail_vertical_force;
+      row[i++] = r.derailment_coefficient;
+      row[i++] = r.unloading_ratio;
+      // 0 on rail, 1 flange contact, 2 lifted, 3 derailed (field), 4 derailed (gauge)
+      row[i++] = ws.mode == WheelMode::DerailedField ? 3 : ws.mode == WheelMode::DerailedGauge ? 4
+                 : ws.lifted ? 2 : ws.flange_contact ? 1 : 0;
+    }
+  if (model_.output.solver) row[i++] = last_iterations_;
+}
+
+void Simulation::update_events() {
+  const double t = state_.time;
+  for (size_t w = 0; w < scratch_.wheels.size(); ++w) {
+    const vehicle::Wheel& wheel = model_.train.wheels[w];
+    const WheelResult& r = scratch_.wheels[w];
+    WheelState& s = state_.wheels[w];
+    auto event = [&](const char* kind, const char* side, double value, const char* unit) {
+      if (events_.size() < events_.capacity())
+        events_.push_back({t, kind, wheel.car + 1, wheel.wheelset_in_car % 4 + 1, wheel.side > 0 ? "left" : "right",
+                           side, value, unit});
+    };
+    if (s.mode == WheelMode::OnRail) {
+      const bool flange = r.forces.flange_contact;
+      if (flange && !s.flange_contact) event("flange-contact", "", r.forces.normal_force[1], "N");
+      if (!flange && s.flange_contact) event("flange-contact-end", "", r.kinematics.d_y, "m");
+      s.flange_contact = flange;
+      if (!r.forces.in_contact) {
+        if (s.contact_lost_since < 0) s.contact_lost_since = t;
+        if (!s.lifted && t - s.contact_lost_since >= kLiftDebounce) {
+          s.lifted = true;
+          event("wheel-lift", "", r.kinematics.d_y, "m");
+          events_.back().time = s.contact_lost_since;
+        }
+      } else {
+        if (s.lifted) event("wheel-landing", "", r.forces.normal_force[0] + r.forces.normal_force[1], "N");
+        s.lifted = false;
+        s.contact_lost_since = -1;
+      }
+      const double d_y = r.kinematics.d_y;
+      if (d_y > model_.track.field_limit || d_y < model_.track.gauge_limit) {
+        const bool field = d_y > model_.track.field_limit;
+        s.mode = field ? WheelMode::DerailedField : WheelMode::DerailedGauge;
+        s.flange_contact = false;
+        s.touched_down = false;
+        s.track_contact = false;
+        event("derailment", field ? "field" : "gauge", d_y, "m");
+      }
+    } else {
+      const char* side = s.mode == WheelMode::DerailedField ? "field" : "gauge";
+      const bool contact = r.on_track_structure;
+      if (contact && !s.track_contact && !s.touched_down) {
+        s.touched_down = true;
+        event("touch-down", side, r.forces.vertical, "N");
+      }
+      s.track_contact = contact;
+      // Back over the rail head and not below its top: the wheel runs on the rail again.
+      const double d_y = r.kinematics.d_y;
+      if (d_y < 0.5 * model_.track.field_limit && d_y > 0.5 * model_.track.gauge_limit &&
+          r.kinematics.d_z > -0.005) {
+        s.mode = WheelMode::OnRail;
+        s.lifted = false;
+        s.contact_lost_since = -1;
+        event("re-railing", side, d_y, "m");
+      }
+    }
+  }
+}
+
+RunResult Simulation::run(const std::function<void(double)>& progress, double until) {
+  RunResult result;
+  const double duration = until > 0.0 ? std::min(until, model_.solver.duration) : model_.solver.duration;
+  const auto wall_start = std::chrono::steady_clock::now();
+  auto force = [this](double t, double dt, const Eigen::VectorXd& x, const Eigen::VectorXd& v, Eigen::VectorXd& q) {
+    evaluate_forces(model_, t, dt, x, v, state_, scratch_);
+    q = scratch_.generalised_force;
+  };
+  auto commit = [this]() { state_.element_history = scratch_.history_trial; };
+  if (state_.steps == 0) {
+    integrator_.initial_acceleration(state_.time, state_.position, state_.velocity, state_.acceleration, force);
+    update_events();
+    record();
+  }
+  const double dt = model_.solver.time_step;
+  const long total_steps = std::lround(duration / dt);
+  const long report_every = std::max(1L, total_steps / 200);
+  while (state_.steps < total_steps) {
+    const StepReport report = integrator_.step(state_.time, state_.position, state_.velocity, state_.acceleration,
+                                               force, commit);
+    state_.iterations += report.iterations;
+    last_iterations_ = report.iterations;
+    state_.max_iterations_in_a_step = std::max(state_.max_iterations_in_a_step, report.iterations);
+    if (report.subdivisions > 0) ++state_.subdivided_steps;
+    if (!report.converged || !state_.position.allFinite() || !state_.velocity.allFinite()) {
+      result.status = RunStatus::Failed;
+      result.failure_time = state_.time;
+      // Name the body whose motion went wrong first.
+      std::string place = "the train";
+      for (int d = 0; d < model_.train.dof_count; ++d)
+        if (!std::isfinite(state_.position[d]) || !std::isfinite(state_.velocity[d])) {
+          place = model_.train.dof_names[d];
+          break;
+        }
+      const std::string cause = !report.finite || place != "the train"
+                                    ? "the solution became non-finite (NaN or Inf)"
+                                    : "the iteration did not converge within " +
+                                          std::to_string(model_.solver.max_iterations) + " iterations after " +
+                                          std::to_string(model_.solver.max_subdivisions) + " subdivisions of the step";
+      result.failure_place = place;
+      result.message = SimulationError(state_.time, place, cause).what();
+      break;
+    }
+    ++state_.steps;
+    update_events();
+    if (state_.steps % steps_per_sample_ == 0) record();
+    if (progress && state_.steps % report_every == 0) progress(static_cast<double>(state_.steps) / total_steps);
+  }
+  result.simulated_time = state_.time;
+  result.steps = state_.steps;
+  result.iterations = state_.iterations;
+  result.subdivided_steps = state_.subdivided_steps;
+  result.max_iterations_in_a_step = state_.max_iterations_in_a_step;
+  result.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  if (progress) progress(1.0);
+  return result;
+}
+
+std::vector<Simulation::Peak> Simulation::peaks(const std::vector<std::string>& suffixes) const {
+  std::vector<Peak> out;
+  const auto& channels = history_.channels();
+  const int time_index = history_.channel_index("time");
+  for (size_t c = 0; c < channels.size(); ++c) {
+    bool wanted = false;
+    for (const auto& s : suffixes)
+      if (channels[c].name.size() >= s.size() && channels[c].name.compare(channels[c].name.size() - s.size(), s.size(), s) == 0)
+        wanted = true;
+    if (!wanted) continue;
+    Peak p{channels[c].name, channels[c].unit, 0.0, 0.0};
+    for (size_t r = 0; r < history_.rows(); ++r) {
+      const double v = history_.value(r, static_cast<int>(c));
+      if (std::abs(v) > std::abs(p.value)) {
+        p.value = v;
+        p.time = history_.value(r, time_index);
+      }
+    }
+    out.push_back(p);
+  }
+  return out;
+}
+
+}  // namespace quakerail::solver

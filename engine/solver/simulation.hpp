@@ -1,0 +1,75 @@
+#pragma once
+// A run: the time loop around the solver — excitation to record (DESIGN.md
+// steps 1–8) — with the derailment state machine, events and checks.
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "output/time_history.hpp"
+#include "solver/forces.hpp"
+#include "solver/model.hpp"
+#include "solver/newmark.hpp"
+#include "solver/state.hpp"
+
+namespace quakerail::solver {
+
+/// One event of a run (events.csv).
+struct Event {
+  double time = 0.0;
+  std::string kind;    ///< flange-contact, flange-contact-end, wheel-lift, wheel-landing, derailment, touch-down, re-railing
+  int car = 0;         ///< 1-based
+  int wheelset = 0;    ///< 1-based within the car
+  std::string wheel;   ///< left | right
+  std::string side;    ///< field | gauge (derailment, touch-down, re-railing)
+  double value = 0.0;  ///< d_y (m) for derailment and re-railing, force (N) for contacts
+  std::string unit;
+};
+
+enum class RunStatus { Completed, Failed };
+
+struct RunResult {
+  RunStatus status = RunStatus::Completed;
+  std::string message;         ///< failure cause (time, place, cause)
+  double failure_time = 0.0;
+  std::string failure_place;
+  double simulated_time = 0.0; ///< s
+  double wall_time = 0.0;      ///< s
+  long steps = 0, iterations = 0, subdivided_steps = 0;
+  int max_iterations_in_a_step = 0;
+};
+
+class Simulation {
+ public:
+  explicit Simulation(const Model& model);
+  /// Runs to the model's duration (or `until`, if smaller and > 0).
+  /// `progress(fraction)` is called now and then.
+  RunResult run(const std::function<void(double)>& progress = {}, double until = 0.0);
+
+  const State& state() const { return state_; }
+  const output::TimeHistory& history() const { return history_; }
+  const std::vector<Event>& events() const { return events_; }
+  const Model& model() const { return model_; }
+  /// Per-channel peaks of |value| over the recorded history (with the time).
+  struct Peak {
+    std::string channel, unit;
+    double value = 0.0, time = 0.0;
+  };
+  std::vector<Peak> peaks(const std::vector<std::string>& channel_suffixes) const;
+
+ private:
+  void update_events();
+  void record();
+  std::vector<output::Channel> make_channels() const;
+
+  const Model& model_;
+  State state_;
+  Scratch scratch_;
+  NewmarkIntegrator integrator_;
+  output::TimeHistory history_;
+  std::vector<Event> events_;
+  long steps_per_sample_ = 1;
+  int last_iterations_ = 0;
+};
+
+}  // namespace quakerail::solver

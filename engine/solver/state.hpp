@@ -1,0 +1,33 @@
+#pragma once
+// State: everything that changes during a run and is needed to continue it.
+#include <Eigen/Dense>
+#include <vector>
+
+namespace quakerail::solver {
+
+/// How a wheel is supported (the derailment state machine, MODEL.md §4).
+enum class WheelMode : int { OnRail = 0, DerailedField = 1, DerailedGauge = 2 };
+
+struct WheelState {
+  WheelMode mode = WheelMode::OnRail;
+  bool flange_contact = false;    ///< flange zone carries load
+  bool lifted = false;            ///< confirmed lift (no contact for the debounce time)
+  double contact_lost_since = -1; ///< s, when contact was last lost (−1: in contact)
+  bool touched_down = false;      ///< after derailment: has landed on the track structure
+  bool track_contact = false;     ///< after derailment: currently on the track structure
+};
+
+struct State {
+  double time = 0.0;
+  Eigen::VectorXd position;      ///< x (m, rad), relative to the ground, from the static position
+  Eigen::VectorXd velocity;      ///< ẋ
+  Eigen::VectorXd acceleration;  ///< ẍ
+  std::vector<double> element_history;  ///< internal states of force laws (Maxwell strokes)
+  std::vector<WheelState> wheels;
+  long steps = 0;
+  long iterations = 0;
+  long subdivided_steps = 0;
+  int max_iterations_in_a_step = 0;
+};
+
+}  // namespace quakerail::solver
