@@ -246,3 +246,34 @@ TEST(StructureHysteresis, TrialCommitRevertAndRestore) {
   copy.restore(saved);
   EXPECT_DOUBLE_EQ(copy.trial(-2e-3).force, f1);
 }
+
+#include "structure/modal_integration.hpp"
+
+// The two evaluations of the exact step coefficients (power series below
+// max(ωΔt, cΔt) = 1, matrix exponential above) agree where they meet.
+TEST(StructureIntegration, SeriesAndExponentialBranchesAgree) {
+  for (double zeta : {0.0, 0.05, 0.7, 1.0, 2.0}) {
+    const double omega = 10.0, c = 2 * zeta * omega;
+    const double x_limit = 1.0 / std::max(omega, c);
+    const auto below = qs::exact_step_coefficients(omega * omega, c, x_limit * (1 - 1e-12));
+    const auto above = qs::exact_step_coefficients(omega * omega, c, x_limit * (1 + 1e-12));
+    const double* a = &below.q_from_q;
+    const double* b = &above.q_from_q;
+    for (int i = 0; i < 8; ++i) EXPECT_NEAR(a[i], b[i], 1e-11 * (std::abs(a[i]) + 1e-30)) << "zeta " << zeta << " coefficient " << i;
+  }
+}
+
+TEST(StructureGenerators, ViaductIsAValidStructure) {
+  qs::ViaductParameters p;
+  p.blocks = 2;
+  std::vector<int> centre;
+  const auto model = qs::make_viaduct(p, {}, &centre);
+  EXPECT_NO_THROW(qs::validate(model));
+  EXPECT_EQ(centre.size(), 2u * (p.spans_per_block * p.slab_elements_per_span + 1));
+  const auto basis = qs::modal_analysis(model, {.mode_count = 6});
+  // The lowest mode of a rigid-frame block on 8 m columns is a sway mode:
+  // lateral or longitudinal participation dominates the vertical one.
+  EXPECT_GT(std::max(basis.effective_mass(0, 0), basis.effective_mass(0, 1)), basis.effective_mass(0, 2));
+  EXPECT_GT(basis.frequencies(0), 0.5);
+  EXPECT_LT(basis.frequencies(0), 10.0);
+}

@@ -58,6 +58,8 @@ TEST(StructureC1, SimplySupportedBeamFrequencies) {
   for (int n = 1; n <= 3; ++n) {
     const double expected = euler_bernoulli_frequency(n * M_PI);
     EXPECT_NEAR(basis.frequencies(n - 1), expected, 0.005 * expected) << "mode " << n;
+    std::printf("[C1] mode %d: expected %.4f Hz, got %.4f Hz (%.3f %%)\n", n, expected, basis.frequencies(n - 1),
+                100.0 * (basis.frequencies(n - 1) / expected - 1.0));
     EXPECT_NEAR(expected, published[n - 1], 0.001 * published[n - 1]);  // the table's rounding
   }
 }
@@ -68,6 +70,8 @@ TEST(StructureC1, CantileverBeamFrequencies) {
   for (int n = 0; n < 4; ++n) {
     const double expected = euler_bernoulli_frequency(beta_l[n]);
     EXPECT_NEAR(basis.frequencies(n), expected, 0.005 * expected) << "mode " << n + 1;
+    std::printf("[C1] mode %d: expected %.4f Hz, got %.4f Hz (%.3f %%)\n", n + 1, expected, basis.frequencies(n),
+                100.0 * (basis.frequencies(n) / expected - 1.0));
   }
   EXPECT_NEAR(basis.frequencies(0), 1.702, 0.005 * 1.702);
   EXPECT_NEAR(basis.frequencies(1), 10.67, 0.005 * 10.67);
@@ -79,6 +83,8 @@ TEST(StructureC1, FixedFixedBeamFrequencies) {
   for (int n = 0; n < 4; ++n) {
     const double expected = euler_bernoulli_frequency(beta_l[n]);
     EXPECT_NEAR(basis.frequencies(n), expected, 0.005 * expected) << "mode " << n + 1;
+    std::printf("[C1] mode %d: expected %.4f Hz, got %.4f Hz (%.3f %%)\n", n + 1, expected, basis.frequencies(n),
+                100.0 * (basis.frequencies(n) / expected - 1.0));
   }
   EXPECT_NEAR(basis.frequencies(0), 10.83, 0.005 * 10.83);
   EXPECT_NEAR(basis.frequencies(1), 29.86, 0.005 * 29.86);
@@ -92,6 +98,8 @@ TEST(StructureC1, SimplySupportedBeamLumpedMass) {
   for (int n = 1; n <= 3; ++n) {
     const double expected = euler_bernoulli_frequency(n * M_PI);
     EXPECT_NEAR(basis.frequencies(n - 1), expected, 0.005 * expected) << "mode " << n;
+    std::printf("[C1] mode %d: expected %.4f Hz, got %.4f Hz (%.3f %%)\n", n, expected, basis.frequencies(n - 1),
+                100.0 * (basis.frequencies(n - 1) / expected - 1.0));
   }
 }
 
