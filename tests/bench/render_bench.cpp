@@ -1,0 +1,59 @@
+// Rendering speed: frames per second at 1280×720 for the paper's scene
+// elements (car body on the viaduct deck between its side walls), on OSMesa.
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "geometry/triangle_mesh.hpp"
+#include "render/renderer.hpp"
+
+namespace {
+
+using namespace quakerail;
+
+const std::string kMeshes = std::string(QUAKERAIL_SOURCE_DIR) + "/meshes/";
+
+void render_car_and_walls(benchmark::State& state, int supersampling, bool cross_section) {
+  const geometry::TriangleMesh body = geometry::load_mesh(kMeshes + "car_body.obj");
+  const geometry::TriangleMesh deck = geometry::load_mesh(kMeshes + "viaduct_deck.obj");
+  const geometry::TriangleMesh rails = geometry::load_mesh(kMeshes + "rails.obj");
+  render::RenderSettings settings;
+  settings.width = 1280;
+  settings.height = 720;
+  settings.supersampling = supersampling;
+  render::OffscreenRenderer renderer(settings);
+  Eigen::Isometry3d body_pose = Eigen::Isometry3d::Identity();
+  body_pose.translation() = Eigen::Vector3d(0.0, 0.0, 1.712);
+  const render::DrawItem items[] = {{&deck, Eigen::Isometry3d::Identity(), {0.62f, 0.62f, 0.60f}},
+                                    {&rails, Eigen::Isometry3d::Identity(), {0.45f, 0.42f, 0.40f}},
+                                    {&body, body_pose, {0.92f, 0.93f, 0.96f}}};
+  double roll = 0.0;
+  for (auto _ : state) {
+    // A moving body, as in a run (the roll changes each frame).
+    roll += 0.001;
+    Eigen::Isometry3d pose = body_pose;
+    pose.rotate(Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()));
+    render::DrawItem frame[3] = {items[0], items[1], items[2]};
+    frame[2].pose = pose;
+    const render::Camera camera = cross_section
+                                      ? render::cross_section_camera(Eigen::Vector3d(0, 0, 1.2), 7.0)
+                                      : render::orbit_camera(pose.translation(), 35.0, 35.0, 20.0);
+    const render::Image& image = renderer.render(camera, frame);
+    benchmark::DoNotOptimize(image.rgb.data());
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["triangles"] =
+      static_cast<double>(body.triangle_count() + deck.triangle_count() + rails.triangle_count());
+}
+
+void BM_RenderCrossSection720p_Supersampling1(benchmark::State& s) { render_car_and_walls(s, 1, true); }
+void BM_RenderCrossSection720p_Supersampling2(benchmark::State& s) { render_car_and_walls(s, 2, true); }
+void BM_RenderOrbit720p_Supersampling1(benchmark::State& s) { render_car_and_walls(s, 1, false); }
+void BM_RenderOrbit720p_Supersampling2(benchmark::State& s) { render_car_and_walls(s, 2, false); }
+
+}  // namespace
+
+BENCHMARK(BM_RenderCrossSection720p_Supersampling1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderCrossSection720p_Supersampling2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderOrbit720p_Supersampling1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderOrbit720p_Supersampling2)->Unit(benchmark::kMillisecond)->UseRealTime();
