@@ -44,6 +44,7 @@ const UnitDefinition kUnits[] = {
     {"MPa", 1e6, dim::pressure},
     {"GPa", 1e9, dim::pressure},
     {"Hz", 1.0, dim::frequency},
+    {"kHz", 1e3, dim::frequency},
     {"rad", 1.0, dim::angle},
     {"deg", 3.14159265358979323846 / 180.0, dim::angle},
     {"gal", 1e-2, dim::acceleration},

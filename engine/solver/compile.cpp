@@ -1,4 +1,5 @@
 #include <cmath>
+#include <filesystem>
 
 #include "contact/post_derailment.hpp"
 #include "solver/model.hpp"
@@ -7,14 +8,23 @@
 namespace quakerail::solver {
 namespace {
 
+/// A file named by an attribute, checked at the scene's line before any reader opens it.
+std::string existing_file(const scene::Node& node, const char* attribute, const char* what) {
+  const std::string path = node.path(attribute);
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw node.error(attribute, std::string(what) + " '" + path + "' not found: expected an existing file");
+  return path;
+}
+
 contact::Profile wheel_profile(const scene::Node& wheel) {
-  if (wheel.given("file")) return contact::read_simpack_profile(wheel.path("file"));
+  if (wheel.given("file")) return contact::read_simpack_profile(existing_file(wheel, "file", "wheel profile"));
   if (wheel.text("profile") == "conical") return contact::make_conical_wheel(wheel.number("conicity"));
   return contact::make_shinkansen_arc_wheel();
 }
 
 contact::Profile rail_profile(const scene::Node* rail) {
-  if (rail && rail->given("file")) return contact::read_simpack_profile(rail->path("file"));
+  if (rail && rail->given("file")) return contact::read_simpack_profile(existing_file(*rail, "file", "rail profile"));
   return contact::make_jis60_rail();
 }
 
@@ -43,7 +53,7 @@ excitation::AccelerationHistory history_of(const scene::Node* direction) {
     o.start = record->number("start");
     o.step = record->number("step");
     o.honour_header_count = record->boolean("honour-header-count");
-    return excitation::read_record(record->path("file"), o);
+    return excitation::read_record(existing_file(*record, "file", "acceleration record"), o);
   }
   throw direction->error("expected a <sine> or a <record>");
 }

@@ -1,0 +1,11 @@
+<?xml version="1.0"?>
+<scene name="bad">
+  <include file="../../../scenes/vehicles/shinkansen.xml"/>
+  <train speed="300 km/h">
+    <car/>
+  </train>
+  <track>
+    <irregularity direction="sideways" amplitude="1 mm" wavelength="20 m"/>
+  </track>
+  <solver duration="0.01 s"/>
+</scene>

@@ -1,0 +1,11 @@
+<?xml version="1.0"?>
+<scene name="bad">
+  <include file="../../../scenes/vehicles/shinkansen.xml"/>
+  <train speed="300 km/h">
+    <car/>
+  </train>
+  <track>
+    <rail file="no-such-rail.prr"/>
+  </track>
+  <solver duration="0.01 s"/>
+</scene>

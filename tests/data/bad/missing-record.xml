@@ -1,0 +1,14 @@
+<?xml version="1.0"?>
+<scene name="bad">
+  <include file="../../../scenes/vehicles/shinkansen.xml"/>
+  <train speed="300 km/h">
+    <car/>
+  </train>
+  <track/>
+  <excitation>
+    <lateral>
+      <record file="no-such-record.dat" unit="g"/>
+    </lateral>
+  </excitation>
+  <solver duration="0.01 s"/>
+</scene>

@@ -1,0 +1,8 @@
+<?xml version="1.0"?>
+<scene name="bad">
+  <include file="../../../scenes/vehicles/shinkansen.xml"/>
+  <train speed="300 km/h">
+    <car/>
+  </train>
+  <solver duration="0.01 s"/>
+</scene>

@@ -1,0 +1,9 @@
+<?xml version="1.0"?>
+<scene name="bad">
+  <include file="../../../scenes/vehicles/shinkansen.xml"/>
+  <train speed="300 kg">
+    <car/>
+  </train>
+  <track/>
+  <solver duration="0.01 s"/>
+</scene>
