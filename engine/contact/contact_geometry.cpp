@@ -113,7 +113,10 @@ ContactGeometryTable ContactGeometryTable::build(const Profile& wheel, const Pro
       const ZoneMinimum& other = zm[1 - zone];
       if (!m.found) continue;
       const bool wins = !other.found || (zone == kTreadZone ? m.gap <= other.gap : m.gap < other.gap);
-      if (m.at_split && !wins) continue;
+      // A flange-zone minimum on the zone boundary is the tread's contact seen from the
+      // other side, not a contact of its own. The tread zone is kept even there: a
+      // rolled wheelset can still load its tread after the flange has taken over.
+      if (zone == kFlangeZone && m.at_split && !wins) continue;
       ContactZoneGeometry& g = table.samples_[zone][i];
       g.exists = true;
       g.rise = -m.gap;

@@ -39,6 +39,11 @@ PostDerailmentContact::PostDerailmentContact(const ContactGeometryTable& table, 
   const double zeta = damping_ratio_for_restitution(parameters_.restitution);
   damping_ = 2 * zeta * std::sqrt(parameters_.stiffness * parameters_.effective_mass);
   rail_centre_ = table.rail_centreline() - table.nominal_half_spacing();
+  grid_step_ = 2.5e-4;
+  grid_start_ = table.wheel_back_face();
+  const int n = static_cast<int>(std::ceil((table.wheel_rim_face() - grid_start_) / grid_step_));
+  wheel_grid_.resize(n + 1);
+  for (int i = 0; i <= n; ++i) wheel_grid_[i] = table.wheel_height(std::min(grid_start_ + i * grid_step_, table.wheel_rim_face()));
 }
 
 double PostDerailmentContact::damping() const { return damping_; }
@@ -52,22 +57,38 @@ void PostDerailmentContact::evaluate(const WheelRailKinematics& k, WheelRailForc
   const double back = k.d_y + table_->wheel_back_face(), rim = k.d_y + table_->wheel_rim_face();
   // Wheel lower surface at η (rail-reference frame), with the roll as a small rotation about R.
   auto surface = [&](double eta) { return k.d_z + table_->wheel_height(eta - k.d_y) + k.roll * (eta - k.d_y); };
+  // Lowest point of the surface over [lo, hi]: a scan of the sampled wheel,
+  // refined by a parabola through the lowest sample and its neighbours.
+  const int last = static_cast<int>(wheel_grid_.size()) - 1;
+  auto grid_surface = [&](int i) { const double u = grid_start_ + i * grid_step_; return k.d_z + wheel_grid_[i] + k.roll * u; };
   auto lowest = [&](double lo, double hi, double* where) {
-    const int n = 128;
-    double best = 1e9;
-    for (int i = 0; i <= n; ++i) {
-      const double eta = lo + (hi - lo) * i / n, z = surface(eta);
-      if (z < best) { best = z; *where = eta; }
+    double best = std::min(surface(lo), surface(hi));
+    *where = surface(lo) <= surface(hi) ? lo : hi;
+    const int i_lo = std::max(0, static_cast<int>(std::ceil((lo - k.d_y - grid_start_) / grid_step_)));
+    const int i_hi = std::min(last, static_cast<int>(std::floor((hi - k.d_y - grid_start_) / grid_step_)));
+    // Coarse scan (every 2 mm), then the fine samples around the coarse minimum.
+    constexpr int kStride = 8;
+    int arg = -1;
+    for (int i = i_lo; i <= i_hi; i += kStride) {
+      const double z = grid_surface(i);
+      if (z < best) { best = z; arg = i; }
     }
-    // Golden-section refinement between the neighbouring samples (the flange tip is smooth).
-    const double h = (hi - lo) / n, phi = 0.5 * (std::sqrt(5.0) - 1);
-    double a = std::max(lo, *where - h), b = std::min(hi, *where + h);
-    for (int it = 0; it < 40; ++it) {
-      const double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
-      (surface(x1) < surface(x2) ? b : a) = surface(x1) < surface(x2) ? x2 : x1;
+    if (arg >= 0) {
+      const int centre = arg;
+      for (int i = std::max(i_lo, centre - kStride); i <= std::min(i_hi, centre + kStride); ++i) {
+        const double z = grid_surface(i);
+        if (z < best) { best = z; arg = i; }
+      }
     }
-    const double refined = 0.5 * (a + b);
-    if (surface(refined) < best) { best = surface(refined); *where = refined; }
+    if (arg > i_lo && arg < i_hi) {
+      const double zm = grid_surface(arg - 1), z0 = grid_surface(arg), zp = grid_surface(arg + 1);
+      const double curvature = zm - 2 * z0 + zp;
+      const double offset = curvature > 0 ? std::clamp(0.5 * (zm - zp) / curvature, -1.0, 1.0) : 0.0;
+      best = z0 - 0.25 * (zm - zp) * offset;
+      *where = k.d_y + grid_start_ + (arg + offset) * grid_step_;
+    } else if (arg >= 0) {
+      *where = k.d_y + grid_start_ + arg * grid_step_;
+    }
     return best;
   };
   double mx = 0, mz = 0;

@@ -9,6 +9,8 @@
 // Each contact is a penalty spring–dashpot on the interpenetration with Coulomb
 // friction in the surface plane. Against the rail box the smaller of the vertical
 // (landing on the top) and lateral (hitting a side) penetrations is resolved.
+#include <vector>
+
 #include "contact/wheel_rail.hpp"
 
 namespace quakerail::contact {
@@ -44,6 +46,10 @@ class PostDerailmentContact {
   PostDerailmentParameters parameters_;
   double damping_ = 0.0;
   double rail_centre_ = 0.0;  ///< η of the rail head centreline from the rail reference (m)
+  // The wheel's lower surface sampled once on a uniform grid (from the back
+  // face, η relative to R), so that the per-step search is array arithmetic.
+  std::vector<double> wheel_grid_;
+  double grid_start_ = 0.0, grid_step_ = 0.0;
 };
 
 }  // namespace quakerail::contact

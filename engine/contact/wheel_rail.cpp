@@ -47,8 +47,10 @@ void WheelRailContact::evaluate(const WheelRailKinematics& k, WheelRailForces& o
     const double angle = g.contact_angle + k.roll;
     const double ca = std::cos(angle), sa = std::sin(angle);
     if (zone == kTreadZone) out.vertical_approach = vertical_approach;
+    // A wheel above the rail is clear whatever the angle: near a vertical flange
+    // face cos γ' can change sign, and the product would fake a penetration.
+    if (vertical_approach <= 0 || ca <= 0) continue;
     const double approach = vertical_approach * ca;
-    if (approach <= 0) continue;
     double normal = std::pow(approach / g.hertz_constant, 1.5);
     if (parameters_.normal_damping > 0) {
       const double approach_rate =

@@ -42,6 +42,7 @@ std::string summary_json(const solver::Simulation& sim, const solver::RunResult&
               {"mean_iterations_per_step", r.steps > 0 ? double(r.iterations) / r.steps : 0.0},
               {"max_iterations_in_a_step", r.max_iterations_in_a_step},
               {"subdivided_steps", r.subdivided_steps},
+              {"jacobian_evaluations", r.jacobian_evaluations},
               {"real_time_factor", r.wall_time > 0 ? r.simulated_time / r.wall_time : 0.0}};
   json events = json::array();
   json first_derailment = nullptr;

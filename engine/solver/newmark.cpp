@@ -41,90 +41,89 @@ StepReport NewmarkIntegrator::substep(int level, double t, Eigen::VectorXd& x, E
                                       Eigen::VectorXd& a, const ForceFunction& force) {
   const double dt = settings_.time_step / std::ldexp(1.0, level);
   const double beta = settings_.beta, gamma = settings_.gamma;
-  const double a0 = 1.0 / (beta * dt * dt), a1 = gamma / (beta * dt), a2 = 1.0 / (beta * dt),
-               a3 = 1.0 / (2.0 * beta) - 1.0, a4 = gamma / beta - 1.0, a5 = dt / 2.0 * (gamma / beta - 2.0);
+  const double a0 = 1.0 / (beta * dt * dt), a2 = 1.0 / (beta * dt), a3 = 1.0 / (2.0 * beta) - 1.0;
   const double t_end = t + dt;
-  // Terms of the Newmark recurrence that depend only on the start of the step.
-  inertia_ = (a0 * x + a2 * v + a3 * a).cwiseProduct(mass_);
-  damping_history_.noalias() = damping_ * (a1 * x + a4 * v + a5 * a);
-  // Predictor: constant acceleration.
-  x_iterate_ = x + dt * v + 0.5 * dt * dt * a;
-  StepReport report;
   auto kinematics = [&](const Eigen::VectorXd& xi, Eigen::VectorXd& vi, Eigen::VectorXd& ai) {
     ai = a0 * (xi - x) - a2 * v - a3 * a;
     vi = v + dt * ((1.0 - gamma) * a + gamma * ai);
   };
-  // Converged when the iterate moves by less than tolerance × the step's own
-  // change, with a floor of 1 µm (or µrad) so that a body at rest converges.
-  auto converged = [&](double change) {
-    return change <= settings_.tolerance * std::max((x_iterate_ - x).lpNorm<Eigen::Infinity>(), 1e-6);
+  // Residual of the step's equation, R(x) = M·a(x) − Q(x, v(x)).
+  auto residual = [&](const Eigen::VectorXd& xi, Eigen::VectorXd& out) {
+    kinematics(xi, v_iterate_, a_iterate_);
+    force(t_end, dt, xi, v_iterate_, force_);
+    out = a_iterate_.cwiseProduct(mass_) - force_;
   };
-  int it = 0;
-  // Fixed point on the nonlinear remainder, with the factorised reference matrix.
-  for (; it < std::min(settings_.fixed_point_iterations, settings_.max_iterations) && !report.converged; ++it) {
-    kinematics(x_iterate_, v_iterate_, a_iterate_);
-    force(t_end, dt, x_iterate_, v_iterate_, force_);
-    rhs_ = force_ + inertia_ + damping_history_;
-    rhs_.noalias() += stiffness_ * x_iterate_;
-    rhs_.noalias() += damping_ * v_iterate_;
+  // Every iteration is x ← x − J⁻¹·R(x). With J the factorised reference
+  // matrix (K_ref + a0·M + a1·C_ref) this is the fixed point on the nonlinear
+  // remainder; when that stalls, J becomes a finite-difference Jacobian, kept
+  // for later steps at this level until it stalls in turn (modified Newton).
+  const bool reuse_jacobian = jacobian_level_ == level;
+  bool using_jacobian = reuse_jacobian;
+  int since_matrix_change = 0;
+  StepReport report;
+  x_iterate_ = x + dt * v + 0.5 * dt * dt * a;  // predictor: constant acceleration
+  residual(x_iterate_, residual_);
+  for (int it = 1; it <= settings_.max_iterations; ++it) {
+    if (!residual_.allFinite()) {
+      report.finite = false;
+      report.iterations = it;
+      return report;
+    }
+    if (using_jacobian) newton_step_ = newton_lu_.solve(residual_);
+    else newton_step_ = factorised_[level].solve(residual_);
+    double fraction = 1.0;
     x_previous_ = x_iterate_;
-    x_iterate_ = factorised_[level].solve(rhs_);
-    report.iterations = it + 1;
+    x_iterate_ = x_previous_ - newton_step_;
+    residual(x_iterate_, residual_perturbed_);
+    if (using_jacobian) {
+      // Backtrack while the residual grows (contact forces are non-smooth).
+      const double norm = residual_.norm();
+      for (int cut = 0; cut < 5 && !(residual_perturbed_.norm() <= norm); ++cut) {
+        fraction *= 0.5;
+        x_iterate_ = x_previous_ - fraction * newton_step_;
+        residual(x_iterate_, residual_perturbed_);
+      }
+    }
+    residual_.swap(residual_perturbed_);
+    report.iterations = it;
     if (!x_iterate_.allFinite()) {
       report.finite = false;
       return report;
     }
-    report.converged = converged((x_iterate_ - x_previous_).lpNorm<Eigen::Infinity>());
-  }
-  // Newton on R(x) = M·a(x) − Q(x, v(x)) with a Jacobian by finite differences,
-  // computed once per step (modified Newton).
-  bool have_jacobian = false;
-  for (; it < settings_.max_iterations && !report.converged; ++it) {
-    kinematics(x_iterate_, v_iterate_, a_iterate_);
-    force(t_end, dt, x_iterate_, v_iterate_, force_);
-    residual_ = a_iterate_.cwiseProduct(mass_) - force_;
-    if (!have_jacobian) {
+    // Converged when the iterate moves by less than tolerance × the step's own
+    // change, with a floor of 1 µm (or µrad) so that a body at rest converges.
+    const double change = fraction * newton_step_.lpNorm<Eigen::Infinity>();
+    if (change <= settings_.tolerance * std::max((x_iterate_ - x).lpNorm<Eigen::Infinity>(), 1e-6)) {
+      report.converged = true;
+      break;
+    }
+    if (++since_matrix_change >= settings_.fixed_point_iterations) {
+      // Stalled: (re)compute the Jacobian at the current iterate.
       const int n = static_cast<int>(x.size());
       for (int j = 0; j < n; ++j) {
         const double h = 1e-8 * std::max(1.0, std::abs(x_iterate_[j]));
         x_perturbed_ = x_iterate_;
         x_perturbed_[j] += h;
-        kinematics(x_perturbed_, v_perturbed_, a_perturbed_);
-        force(t_end, dt, x_perturbed_, v_perturbed_, force_);
-        residual_perturbed_ = a_perturbed_.cwiseProduct(mass_) - force_;
+        residual(x_perturbed_, residual_perturbed_);
         jacobian_.col(j) = (residual_perturbed_ - residual_) / h;
       }
       newton_lu_.compute(jacobian_);
-      have_jacobian = true;
+      ++jacobian_evaluations_;
+      jacobian_level_ = level;
+      using_jacobian = true;
+      since_matrix_change = 0;
+      residual(x_iterate_, residual_);  // restore the scratch to the iterate
     }
-    newton_step_ = newton_lu_.solve(residual_);
-    // Backtracking: accept the largest fraction of the step that does not
-    // increase the residual (contact forces are non-smooth).
-    const double residual_norm = residual_.norm();
-    double fraction = 1.0;
-    x_previous_ = x_iterate_;
-    for (int cut = 0; cut < 6; ++cut) {
-      x_iterate_ = x_previous_ - fraction * newton_step_;
-      kinematics(x_iterate_, v_iterate_, a_iterate_);
-      force(t_end, dt, x_iterate_, v_iterate_, force_);
-      residual_perturbed_ = a_iterate_.cwiseProduct(mass_) - force_;
-      const double trial_norm = residual_perturbed_.norm();
-      if (std::isfinite(trial_norm) && trial_norm <= residual_norm) break;
-      fraction *= 0.5;
-    }
-    newton_step_ *= fraction;
-    report.iterations = it + 1;
-    if (!x_iterate_.allFinite()) {
-      report.finite = false;
-      return report;
-    }
-    report.converged = converged(newton_step_.lpNorm<Eigen::Infinity>());
   }
-  if (!report.converged) return report;
-  a_iterate_ = a0 * (x_iterate_ - x) - a2 * v - a3 * a;
-  v = v + dt * ((1.0 - gamma) * a + gamma * a_iterate_);
-  a = a_iterate_;
+  if (!report.converged) {
+    if (reuse_jacobian) jacobian_level_ = -1;  // a stale Jacobian may be why
+    return report;
+  }
+  // The last force evaluation was at the converged iterate (v_iterate_ and
+  // a_iterate_ belong to it).
   x = x_iterate_;
+  v = v_iterate_;
+  a = a_iterate_;
   return report;
 }
 

@@ -54,6 +54,8 @@ class NewmarkIntegrator {
                   const ForceFunction& force, const CommitFunction& commit);
 
   const NewmarkSettings& settings() const { return settings_; }
+  /// Finite-difference Jacobians computed so far (each costs n+1 force evaluations).
+  long jacobian_evaluations() const { return jacobian_evaluations_; }
 
  private:
   StepReport substep(int level, double t, Eigen::VectorXd& x, Eigen::VectorXd& v, Eigen::VectorXd& a,
@@ -70,6 +72,8 @@ class NewmarkIntegrator {
   Eigen::VectorXd x_iterate_, v_iterate_, a_iterate_, x_previous_, force_, rhs_, inertia_, damping_history_;
   // Newton fallback.
   Eigen::MatrixXd jacobian_;
+  int jacobian_level_ = -1;
+  long jacobian_evaluations_ = 0;  ///< subdivision level the stored Jacobian belongs to, −1: none
   Eigen::PartialPivLU<Eigen::MatrixXd> newton_lu_;
   Eigen::VectorXd residual_, residual_perturbed_, x_perturbed_, v_perturbed_, a_perturbed_, newton_step_;
 };
