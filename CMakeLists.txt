@@ -27,6 +27,10 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(PNG REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# GCC 12 reports -Wrestrict false positives inside std::string (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-restrict)
+endif()
 
 add_subdirectory(engine)
 add_subdirectory(tools)
