@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace quakerail::solver {
 namespace {
@@ -165,6 +167,23 @@ void Simulation::update_events() {
       }
     }
   }
+}
+
+void Simulation::set_initial_state(const Eigen::VectorXd& position, const Eigen::VectorXd& velocity) {
+  if (state_.steps != 0)
+    throw PhaseError("Simulation::set_initial_state: called after the run has started (at t = " +
+                     std::to_string(state_.time) + " s); set the initial state before the first run()");
+  const long n = model_.train.dof_count;
+  if (position.size() != n || velocity.size() != n)
+    throw std::invalid_argument("Simulation::set_initial_state: expected " + std::to_string(n) +
+                                " positions and velocities, found " + std::to_string(position.size()) + " and " +
+                                std::to_string(velocity.size()));
+  if (!position.allFinite() || !velocity.allFinite())
+    throw std::invalid_argument("Simulation::set_initial_state: non-finite position or velocity");
+  state_.position = position;
+  state_.velocity = velocity;
+  // The events and the first sample of the history (taken at the first run())
+  // and the initial acceleration then follow from this state.
 }
 
 RunResult Simulation::run(const std::function<void(double)>& progress, double until) {

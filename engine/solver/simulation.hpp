@@ -45,6 +45,13 @@ class Simulation {
   /// Runs to the model's duration (or `until`, if smaller and > 0).
   /// `progress(fraction)` is called now and then.
   RunResult run(const std::function<void(double)>& progress = {}, double until = 0.0);
+  /// Sets the generalised positions (m, rad) and velocities (m/s, rad/s) at the
+  /// start, relative to the ground and measured from the nominal static
+  /// position (one entry per DOF, in the order of model().train.dof_names), e.g.
+  /// to start a wheelset off-centre. Only before the first step; throws
+  /// PhaseError after run() has taken one, std::invalid_argument on a size
+  /// mismatch or a non-finite value.
+  void set_initial_state(const Eigen::VectorXd& position, const Eigen::VectorXd& velocity);
 
   const State& state() const { return state_; }
   const output::TimeHistory& history() const { return history_; }
