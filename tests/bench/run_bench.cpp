@@ -1,0 +1,67 @@
+// Whole-run timing of the pure-modal solver: the real-time factor (simulated
+// seconds per wall-clock second) of the scenes in scenes/ with one car at
+// Δt = 1e-4 s on one core. The scene is read and compiled once (contact tables
+// included) outside the timed region; each iteration constructs a Simulation
+// and runs it, recording the time history as `quakerail run` does (writing the
+// run directory is not timed).
+//
+//   build/tests/quakerail_bench --benchmark_filter=Run
+#include <benchmark/benchmark.h>
+
+#include <ctime>
+#include <string>
+
+#include "scene/document.hpp"
+#include "solver/model.hpp"
+#include "solver/simulation.hpp"
+
+namespace qs = quakerail::solver;
+
+namespace {
+
+void run_scene(benchmark::State& state, const std::string& scene_file) {
+  const double duration = static_cast<double>(state.range(0));
+  const quakerail::scene::Node scene = quakerail::scene::read_scene(
+      std::string(QUAKERAIL_SOURCE_DIR) + "/scenes/" + scene_file,
+      {{"solver.duration", std::to_string(duration) + " s"}, {"solver.time-step", "1e-4 s"}});
+  const qs::Model model = qs::compile(scene);
+  double simulated = 0.0, wall = 0.0, cpu = 0.0;
+  long steps = 0, iterations = 0, subdivided = 0;
+  bool derailed = false;
+  for (auto _ : state) {
+    qs::Simulation simulation(model);
+    const std::clock_t cpu_start = std::clock();
+    const qs::RunResult result = simulation.run();
+    cpu += static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+    if (result.status != qs::RunStatus::Completed) {
+      state.SkipWithError(result.message.c_str());
+      break;
+    }
+    simulated += result.simulated_time;
+    wall += result.wall_time;
+    steps += result.steps;
+    iterations += result.iterations;
+    subdivided += result.subdivided_steps;
+    for (const auto& e : simulation.events()) derailed = derailed || e.kind == "derailment";
+    benchmark::DoNotOptimize(simulation.state().position.data());
+  }
+  state.counters["simulated_s"] = duration;
+  // Simulated seconds per wall-clock second, and per second of this process's
+  // CPU time (the same on an idle core; the CPU figure is the one to quote
+  // when other work shares the machine).
+  state.counters["real_time_factor"] = wall > 0 ? simulated / wall : 0.0;
+  state.counters["real_time_factor_cpu"] = cpu > 0 ? simulated / cpu : 0.0;
+  state.counters["iterations_per_step"] = steps > 0 ? static_cast<double>(iterations) / steps : 0.0;
+  state.counters["subdivided_steps"] = static_cast<double>(subdivided) / std::max<long>(1, state.iterations());
+  state.counters["derailed"] = derailed ? 1 : 0;
+  state.counters["dof"] = model.train.dof_count;
+}
+
+void BM_RunPaperExcitation(benchmark::State& state) { run_scene(state, "paper-excitation-stiff.xml"); }
+void BM_RunUndisturbed(benchmark::State& state) { run_scene(state, "undisturbed.xml"); }
+
+}  // namespace
+
+// 2 s: the first two waves (flange contact, wheel lift); 5 s: the whole excitation.
+BENCHMARK(BM_RunPaperExcitation)->Arg(2)->Arg(5)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_RunUndisturbed)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
