@@ -239,6 +239,7 @@ RunResult Simulation::run(const std::function<void(double)>& progress, double un
   result.iterations = state_.iterations;
   result.subdivided_steps = state_.subdivided_steps;
   result.max_iterations_in_a_step = state_.max_iterations_in_a_step;
+  result.jacobian_evaluations = integrator_.jacobian_evaluations();
   result.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   if (progress) progress(1.0);
   return result;

@@ -37,6 +37,7 @@ struct RunResult {
   double wall_time = 0.0;      ///< s
   long steps = 0, iterations = 0, subdivided_steps = 0;
   int max_iterations_in_a_step = 0;
+  long jacobian_evaluations = 0;  ///< finite-difference Jacobians (modified Newton)
 };
 
 class Simulation {
