@@ -12,4 +12,16 @@ target_include_directories(quakerail_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quakerail_engine
   PUBLIC Eigen3::Eigen
   PRIVATE tinyxml2::tinyxml2 nlohmann_json::nlohmann_json Spectra::Spectra assimp::assimp
-          PkgConfig::OSMESA PNG::PNG)
+          PkgConfig::OSMESA PNG::PNG Freetype::Freetype)
+
+# Text overlays on rendered frames: FreeType with a Debian TrueType font
+# (fonts-dejavu-core), located here; QUAKERAIL_FONT overrides it at run time.
+find_package(Freetype REQUIRED)
+find_file(QUAKERAIL_FONT_FILE NAMES DejaVuSans.ttf
+  PATHS /usr/share/fonts /usr/local/share/fonts PATH_SUFFIXES truetype/dejavu dejavu truetype)
+if(QUAKERAIL_FONT_FILE)
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/render/text_overlay.cpp PROPERTIES
+    COMPILE_DEFINITIONS QUAKERAIL_DEFAULT_FONT="${QUAKERAIL_FONT_FILE}")
+else()
+  message(WARNING "No DejaVuSans.ttf found (Debian package fonts-dejavu-core): rendered frames need QUAKERAIL_FONT")
+endif()

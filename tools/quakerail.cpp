@@ -17,6 +17,7 @@
 #include "solver/model.hpp"
 #include "solver/simulation.hpp"
 #include "vehicle/modes.hpp"
+#include "visual_commands.hpp"
 
 namespace {
 
@@ -80,6 +81,14 @@ int main(int argc, char** argv) {
 
   app.add_subcommand("schema", "Print the scene format reference (Markdown), generated from the schema.");
 
+  // Visual outputs of a finished run (tools/visual_commands.cpp).
+  quakerail::tools::RenderCommand render_command;
+  quakerail::tools::PlotCommand plot_command;
+  quakerail::tools::ReportCommand report_command;
+  quakerail::tools::add_render_command(app, render_command);
+  quakerail::tools::add_plot_command(app, plot_command);
+  quakerail::tools::add_report_command(app, report_command);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -90,6 +99,20 @@ int main(int argc, char** argv) {
   if (app.got_subcommand("schema")) {
     std::cout << quakerail::scene::schema_markdown();
     return kExitSuccess;
+  }
+
+  if (app.got_subcommand("render") || app.got_subcommand("plot") || app.got_subcommand("report")) {
+    try {
+      if (app.got_subcommand("render")) return quakerail::tools::run_render(render_command);
+      if (app.got_subcommand("plot")) return quakerail::tools::run_plot(plot_command);
+      return quakerail::tools::run_report(report_command);
+    } catch (const quakerail::InputError& e) {
+      std::cerr << e.what() << "\n";
+      return kExitBadInput;
+    } catch (const std::exception& e) {
+      std::cerr << "quakerail: internal error: " << e.what() << "\n";
+      return kExitSimulationFailed;
+    }
   }
 
   try {

@@ -10,6 +10,7 @@ packages=(
   libfcl-dev libosmesa6-dev libspectra-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libpng-dev
   python3-matplotlib openmpi-bin libopenmpi-dev
+  libfreetype-dev fonts-dejavu-core ffmpeg chromium chromium-driver
 )
 
 missing=()

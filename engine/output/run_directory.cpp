@@ -63,6 +63,32 @@ std::string summary_json(const solver::Simulation& sim, const solver::RunResult&
   return j.dump(2) + "\n";
 }
 
+// ---------------------------------------------------------------- render.json
+// What `quakerail render` needs beyond the time series: each body's nominal
+// position (track position at t = 0, height of its centre above rail top) and
+// the mesh that draws it, and the meshes of the structure. Mesh names are
+// files of the project's meshes/ directory. Positions are in the ground frame.
+std::string render_json(const solver::Simulation& sim) {
+  const vehicle::TrainModel& t = sim.model().train;
+  json bodies = json::array();
+  for (const vehicle::Body& b : t.bodies) {
+    const char* kind = b.kind == vehicle::BodyKind::CarBody ? "carbody"
+                       : b.kind == vehicle::BodyKind::Bogie ? "bogie"
+                                                            : "wheelset";
+    const char* mesh = b.kind == vehicle::BodyKind::CarBody ? "car_body.obj"
+                       : b.kind == vehicle::BodyKind::Bogie ? "bogie_frame.obj"
+                                                            : "wheelset.obj";
+    bodies.push_back({{"name", b.name}, {"kind", kind}, {"mesh", mesh},
+                      {"x_m", t.car_start[b.car] + b.x_offset}, {"z_m", b.cg_height}});
+  }
+  // The structure is rigid and wall-less in the current model: rails on the
+  // deck slab ("viaduct_deck.obj" without its walls).
+  json structure = {{"meshes", {"rails.obj"}}, {"deck", "viaduct_deck.obj"}, {"walls", false},
+                    {"segment_length_m", 50.0}};
+  json j = {{"format", 1}, {"speed_m_per_s", t.speed}, {"bodies", bodies}, {"structure", structure}};
+  return j.dump(2) + "\n";
+}
+
 void write_run_directory(const std::string& directory, const solver::Simulation& sim,
                          const solver::RunResult& r, const RunInfo& info) {
   namespace fs = std::filesystem;
@@ -78,6 +104,7 @@ void write_run_directory(const std::string& directory, const solver::Simulation&
     ev << e.time << "," << e.kind << "," << e.car << "," << e.wheelset << "," << e.wheel << "," << e.side << ","
        << e.value << "," << e.unit << "\n";
   write_file_atomically((fs::path(directory) / "events.csv").string(), ev.str());
+  write_file_atomically((fs::path(directory) / "render.json").string(), render_json(sim));
   write_file_atomically((fs::path(directory) / "summary.json").string(), summary_json(sim, r, info));
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// The results of a run on disk: summary.json, events.csv, timeseries.csv.
+// The results of a run on disk: summary.json, events.csv, timeseries.csv, render.json.
 #include <string>
 #include <vector>
 
@@ -18,6 +18,9 @@ struct RunInfo {
 /// run completed or failed.
 void write_run_directory(const std::string& directory, const solver::Simulation& simulation,
                          const solver::RunResult& result, const RunInfo& info);
+
+/// render.json: body nominal positions and meshes for `quakerail render`.
+std::string render_json(const solver::Simulation& simulation);
 
 /// The summary as JSON text (also used by tests).
 std::string summary_json(const solver::Simulation& simulation, const solver::RunResult& result, const RunInfo& info);

@@ -1,0 +1,241 @@
+// The visual subcommands through the command-line program, as a user runs
+// them: `quakerail render`, `plot` and `report` on a short real run and on a
+// run directory written here; bad input exits with code 2; the HTML report is
+// loaded in headless Chromium.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include "render/renderer.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kBinary = QUAKERAIL_BINARY;
+const std::string kSource = QUAKERAIL_SOURCE_DIR;
+
+struct Result {
+  int code = -1;
+  std::string output;  // stdout and stderr
+};
+
+Result shell(const std::string& command) {
+  Result r;
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  if (pipe == nullptr) return r;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) r.output += buffer;
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+Result run_cli(const std::string& arguments) { return shell("env -u DISPLAY " + kBinary + " " + arguments); }
+
+std::string read_file(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+bool is_png(const fs::path& path) {
+  const std::string head = read_file(path).substr(0, 8);
+  return head == std::string("\x89PNG\r\n\x1a\n", 8);
+}
+
+/// A run directory with the channels `plot` reads, including two censor points.
+void write_synthetic_run(const fs::path& dir) {
+  fs::create_directories(dir);
+  std::ofstream(dir / "summary.json") << R"({"status": "completed", "scene": {"name": "synthetic"},
+      "train": {"speed_m_per_s": 83.3, "speed_km_per_h": 300, "field_limit_m": 0.07, "gauge_limit_m": -0.07},
+      "derailed": true, "first_derailment": {"time_s": 0.05, "car": 1, "wheelset": 1, "wheel": "right", "side": "field"}})";
+  std::ofstream(dir / "events.csv") << "time [s],kind,car,wheelset,wheel,side,value,unit\n"
+                                       "0.05,derailment,1,1,right,field,0.0712,m\n";
+  std::ofstream csv(dir / "timeseries.csv");
+  csv << "time [s],car1.wheelset1.z [m]";
+  for (const char* side : {"left", "right"})
+    for (const char* c : {".d_y [m]", ".lift [m]", ".derailment-coefficient [1]", ".state [code]"})
+      csv << ",car1.wheelset1." << side << c;
+  csv << ",car1.carbody.C1.delta [m],car1.carbody.C1.contact-force [N],car1.carbody.C3.delta [m],car1.carbody.C3.contact-force [N]\n";
+  for (int i = 0; i <= 100; ++i) {
+    const double t = 0.001 * i;
+    csv << t << "," << 0.01 * t;
+    for (int side = 0; side < 2; ++side) csv << "," << t * (side ? 1.5 : -0.5) << "," << 0.2 * t << "," << 0.3 << ",0";
+    csv << "," << 0.01 * t << "," << 1e5 * t << "," << -0.01 * t << ",0\n";
+  }
+}
+
+class VisualCommandsTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = fs::temp_directory_path() / ("quakerail_visual_" + std::to_string(getpid()));
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+    // A short real run of the paper's scene (no derailment this early).
+    run_ = root_ / "paper";
+    run_result_ = run_cli("run " + kSource + "/scenes/paper-excitation-stiff.xml --out " + run_.string() +
+                            " --quiet --set 'solver.duration=0.2 s' --set 'output.rate=100 Hz'");
+    synthetic_ = root_ / "synthetic";
+    write_synthetic_run(synthetic_);
+  }
+  static void TearDownTestSuite() { fs::remove_all(root_); }
+  static fs::path root_, run_, synthetic_;
+  static Result run_result_;
+};
+fs::path VisualCommandsTest::root_, VisualCommandsTest::run_, VisualCommandsTest::synthetic_;
+Result VisualCommandsTest::run_result_;
+
+}  // namespace
+
+TEST_F(VisualCommandsTest, RenderWritesFramesOfARealRun) {
+  ASSERT_EQ(run_result_.code, 0) << run_result_.output;
+  ASSERT_TRUE(fs::exists(run_ / "render.json"));
+  const fs::path out = root_ / "frames";
+  const Result r = run_cli("render " + run_.string() + " --every 0.05s --from 0.05 --to 0.15 --camera side "
+                             "--size 320x180 --supersample 1 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* name : {"frame_00000.png", "frame_00001.png", "frame_00002.png"}) {
+    ASSERT_TRUE(is_png(out / name)) << name;
+    const auto image = quakerail::render::read_png((out / name).string());
+    EXPECT_EQ(image.width, 320);
+    EXPECT_EQ(image.height, 180);
+  }
+  EXPECT_FALSE(fs::exists(out / "frame_00003.png"));
+  EXPECT_NE(r.output.find("rendered 3 frame(s)"), std::string::npos) << r.output;
+}
+
+TEST_F(VisualCommandsTest, VideoNeedsFfmpegAndSaysSo) {
+  ASSERT_EQ(run_result_.code, 0) << run_result_.output;
+  const Result missing = shell("env -u DISPLAY PATH=/nonexistent " + kBinary + " render " + run_.string() +
+                               " --video " + (root_ / "no.mp4").string());
+  EXPECT_EQ(missing.code, 2) << missing.output;
+  EXPECT_NE(missing.output.find("expected ffmpeg on PATH"), std::string::npos) << missing.output;
+  if (shell("command -v ffmpeg").code != 0) GTEST_SKIP() << "ffmpeg is not installed (Debian package ffmpeg)";
+  const fs::path video = root_ / "run.mp4";
+  const Result r = run_cli("render " + run_.string() + " --every 0.02s --size 160x90 --supersample 1 --out " +
+                             (root_ / "video_frames").string() + " --video " + video.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  ASSERT_TRUE(fs::exists(video));
+  EXPECT_EQ(read_file(video).substr(4, 4), "ftyp");  // an MP4 container
+}
+
+TEST_F(VisualCommandsTest, BadInputExitsWithCodeTwo) {
+  const std::string missing = (root_ / "no-such-run").string();
+  struct Case {
+    std::string arguments, message;
+  };
+  const Case cases[] = {
+      {"render " + missing, "found nothing at this path"},
+      {"render " + synthetic_.string(), "render.json"},  // incomplete: written by hand without it
+      {"render " + run_.string() + " --camera top", "expected one of cross-section, side, orbit"},
+      {"render " + run_.string() + " --size 0x720", "expected a positive width and height"},
+      {"render " + run_.string() + " --size big", "expected WIDTHxHEIGHT"},
+      {"render " + run_.string() + " --every fast", "expected a time"},
+      {"plot " + missing, "found nothing at this path"},
+      {"report " + missing, "found nothing at this path"},
+  };
+  for (const Case& c : cases) {
+    const Result r = run_cli(c.arguments);
+    EXPECT_EQ(r.code, 2) << c.arguments << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.message), std::string::npos) << c.arguments << "\n" << r.output;
+  }
+  fs::create_directories(root_ / "empty");
+  const Result r = run_cli("plot " + (root_ / "empty").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("summary.json"), std::string::npos) << r.output;
+}
+
+TEST_F(VisualCommandsTest, PlotWritesPngAndSvgWithTheExpectedSeries) {
+  const fs::path out = root_ / "plots";
+  const Result r = run_cli("plot " + synthetic_.string() + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* stem : {"wheel_vertical", "wheel_dy", "derailment_coefficient", "censor_points"}) {
+    EXPECT_TRUE(is_png(out / (std::string(stem) + ".png"))) << stem;
+    const std::string svg = read_file(out / (std::string(stem) + ".svg"));
+    EXPECT_NE(svg.find("<svg"), std::string::npos) << stem;
+    EXPECT_NE(svg.find("event: derailment"), std::string::npos) << stem;
+  }
+  const std::string dy = read_file(out / "wheel_dy.svg");
+  EXPECT_NE(dy.find("car1.wheelset1.right d_y"), std::string::npos);
+  EXPECT_NE(dy.find("u_F = 7 cm"), std::string::npos);
+  EXPECT_NE(dy.find("u_G = -7 cm"), std::string::npos);
+  const std::string vertical = read_file(out / "wheel_vertical.svg");
+  EXPECT_NE(vertical.find("car1.wheelset1 z"), std::string::npos);
+  EXPECT_NE(vertical.find("car1.wheelset1.left lift"), std::string::npos);
+  const std::string censor = read_file(out / "censor_points.svg");
+  for (const char* label : {"car1.carbody.C1 delta_C", "car1.carbody.C3 F_C", "F_C [kN]"})
+    EXPECT_NE(censor.find(label), std::string::npos) << label;
+
+}
+
+TEST_F(VisualCommandsTest, ReportLoadsInHeadlessChromiumWithItsImages) {
+  ASSERT_EQ(run_result_.code, 0) << run_result_.output;
+  const Result r = run_cli("report " + run_.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const fs::path report = run_ / "report.html";
+  ASSERT_TRUE(fs::exists(report));
+  const std::string page = read_file(report);
+  EXPECT_NE(page.find("<h2>Events</h2>"), std::string::npos);
+  EXPECT_NE(page.find("figures/wheel_dy.png"), std::string::npos);
+  EXPECT_NE(page.find("figures/keyframe_0_cross-section.png"), std::string::npos);
+  // Censor-point figures only when the run recorded censor-point channels.
+  const bool has_censor_channels = read_file(run_ / "timeseries.csv").find(".C1.delta") != std::string::npos;
+  EXPECT_EQ(fs::exists(run_ / "figures" / "censor_points.png"), has_censor_channels);
+  EXPECT_TRUE(is_png(run_ / "figures" / "wheel_dy.png"));
+  const std::regex img_tag("<img ");
+  const std::ptrdiff_t images =
+      std::distance(std::sregex_iterator(page.begin(), page.end(), img_tag), std::sregex_iterator());
+  EXPECT_GE(images, 6 + 3);  // key frames (2 views × at least 3 times) and the figures
+
+  const std::string chromium = "/usr/bin/chromium";
+  if (access(chromium.c_str(), X_OK) != 0) GTEST_SKIP() << "chromium is not installed (Debian package chromium)";
+  // A copy of the page beside it, with a script that records, once loaded,
+  // each image's natural width and any error or console.error call.
+  std::string probe = page;
+  const std::string script =
+      "<script>window.__errors=[];window.addEventListener('error',e=>window.__errors.push(String(e.message)));"
+      "const __ce=console.error;console.error=(...a)=>{window.__errors.push(a.join(' '));__ce(...a);};"
+      "window.addEventListener('load',()=>{const d=document.createElement('pre');d.id='probe';"
+      "d.textContent=JSON.stringify({errors:window.__errors,widths:[...document.images].map(i=>i.naturalWidth)});"
+      "document.body.appendChild(d);});</script>";
+  probe.replace(probe.find("<head>") + 6, 0, script);
+  const fs::path probe_path = run_ / "report_probe.html";
+  std::ofstream(probe_path) << probe;
+  const fs::path profile = root_ / "chromium-profile";
+  const std::string flags = " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
+                            "--disable-background-networking --disable-component-update --disable-sync "
+                            "--enable-logging=stderr --v=0 --virtual-time-budget=10000 --user-data-dir=";
+  const Result dom = shell("env -u DISPLAY " + chromium + flags + (profile / "a").string() + " --dump-dom file://" +
+                           probe_path.string());
+  ASSERT_EQ(dom.code, 0) << dom.output.substr(0, 2000);
+  const std::smatch match = [&] {
+    std::smatch m;
+    static const std::regex probe_pattern(R"re(<pre id="probe">\{"errors":\[(.*?)\],"widths":\[([0-9,]*)\]\})re");
+    std::regex_search(dom.output, m, probe_pattern);
+    return m;
+  }();
+  ASSERT_EQ(match.size(), 3u) << dom.output.substr(0, 3000);
+  EXPECT_EQ(match[1].str(), "") << "errors in the page";
+  int shown = 0;
+  std::stringstream widths(match[2].str());
+  for (std::string w; std::getline(widths, w, ',');) {
+    EXPECT_GT(std::stoi(w), 0) << "an image did not load: " << match[2].str();
+    ++shown;
+  }
+  EXPECT_EQ(shown, images);
+  // The unmodified page: no console messages at all in Chromium's log (it has no scripts).
+  const Result log = shell("env -u DISPLAY " + chromium + flags + (profile / "b").string() + " --dump-dom file://" +
+                           report.string());
+  ASSERT_EQ(log.code, 0);
+  EXPECT_EQ(log.output.find(":CONSOLE"), std::string::npos) << log.output.substr(0, 3000);
+}

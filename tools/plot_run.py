@@ -1,0 +1,292 @@
+#!/usr/bin/python3
+"""Paper-style time-history figures of a quakerail run directory, with matplotlib.
+
+Usage: plot_run.py RUN_DIR [--out DIR] [--report RUN_DIR/report.html]
+
+Writes, as PNG and SVG, into DIR (default RUN_DIR/figures):
+  wheel_vertical   per wheel: wheelset vertical displacement z and the wheel's lift
+                   (the seed paper's Figs. 9 and 13)
+  wheel_dy         per wheel: d_y with the derailment limits u_F and u_G (Figs. 10, 14)
+  derailment_coefficient  per wheel: Q/P
+  censor_points    per censor point: delta_C and F_C (Figs. 6, 11, 15, 16), when the
+                   run recorded censor-point channels ("<body>.<point>.delta", ".force")
+Event markers (derailment, landing, ...) are drawn as vertical lines. With --report,
+also writes a static HTML page with the summary, the events, the figures and the
+key frames listed in DIR/keyframes.json.
+
+Exit status: 0 success, 1 failure, 2 bad input (missing or incomplete run directory).
+Called by `quakerail plot` and `quakerail report` with Debian's /usr/bin/python3.
+"""
+import argparse
+import csv
+import html
+import json
+import os
+import re
+import sys
+
+EXIT_FAILED, EXIT_BAD_INPUT = 1, 2
+
+
+def fail(path, message, code=EXIT_BAD_INPUT):
+    print(f"{path}: error: {message}", file=sys.stderr)
+    sys.exit(code)
+
+
+try:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+except ImportError as error:  # pragma: no cover
+    fail("matplotlib", f"expected matplotlib and numpy (Debian: python3-matplotlib), found: {error}", EXIT_FAILED)
+
+# Text stays text in the SVG files (searchable, and checked by the tests).
+matplotlib.rcParams.update({"svg.fonttype": "none", "figure.dpi": 100, "axes.grid": True,
+                            "grid.alpha": 0.3, "font.size": 9})
+
+EVENT_STYLE = {  # kind -> (colour, line style); others are grey
+    "derailment": ("tab:red", "--"),
+    "wheel-landing": ("tab:green", ":"),
+    "wheel-lift": ("tab:orange", ":"),
+    "wall-contact": ("tab:purple", "--"),
+}
+HIDDEN_EVENTS = {"flange-contact", "flange-contact-end"}
+
+
+def read_run(run_dir):
+    if not os.path.isdir(run_dir):
+        fail(run_dir, "run directory: expected a directory written by `quakerail run`, found "
+             + ("a file" if os.path.exists(run_dir) else "nothing at this path"))
+    summary_path = os.path.join(run_dir, "summary.json")
+    series_path = os.path.join(run_dir, "timeseries.csv")
+    for path in (summary_path, series_path):
+        if not os.path.isfile(path):
+            fail(path, f"run directory incomplete: expected {os.path.basename(path)}, found no such file")
+    try:
+        with open(summary_path) as f:
+            summary = json.load(f)
+    except json.JSONDecodeError as error:
+        fail(summary_path, f"expected JSON, found invalid JSON: {error}")
+    with open(series_path) as f:
+        header = f.readline().strip()
+    if not header.startswith("time"):
+        fail(series_path, f'expected a header starting with "time [s]", found "{header[:30]}"')
+    names, units = [], {}
+    for column in header.split(","):
+        m = re.match(r"^(.*?) \[(.*)\]$", column)
+        name, unit = (m.group(1), m.group(2)) if m else (column, "")
+        names.append(name)
+        units[name] = unit
+    try:
+        data = np.loadtxt(series_path, delimiter=",", skiprows=1, ndmin=2)
+    except ValueError as error:
+        fail(series_path, f"expected rows of {len(names)} numbers, found: {error}")
+    if data.shape[0] == 0 or data.shape[1] != len(names):
+        fail(series_path, f"expected at least one row of {len(names)} numbers, found {data.shape[0]} rows")
+    series = {name: data[:, i] for i, name in enumerate(names)}
+    events = []
+    events_path = os.path.join(run_dir, "events.csv")
+    if os.path.isfile(events_path):
+        with open(events_path, newline="") as f:
+            for row in csv.DictReader(f):
+                row["time"] = float(row.pop("time [s]"))
+                events.append(row)
+    return summary, names, units, series, events
+
+
+def wheel_names(names):
+    """car1.wheelset1.left, ... in recorded order."""
+    return [n[: -len(".d_y")] for n in names if n.endswith(".d_y")]
+
+
+def censor_points(names):
+    """<body>.<point> for every '<body>.<point>.delta' channel (body = carN.carbody)."""
+    return [n[: -len(".delta")] for n in names if re.match(r"^car\d+\.carbody\.[^.]+\.delta$", n)]
+
+
+def mark_events(ax, events, wheel=None):
+    """Vertical lines at events (of this wheel, plus every derailment); one collection per kind."""
+    times = {}
+    for e in events:
+        kind = e["kind"]
+        if kind in HIDDEN_EVENTS:
+            continue
+        name = f"car{e['car']}.wheelset{e['wheelset']}.{e['wheel']}"
+        if wheel is not None and name != wheel and kind != "derailment":
+            continue
+        times.setdefault(kind, []).append(e["time"])
+    for kind, ts in times.items():
+        colour, style = EVENT_STYLE.get(kind, ("0.5", ":"))
+        ax.vlines(ts, 0, 1, transform=ax.get_xaxis_transform(), colors=colour, linestyles=style,
+                  linewidth=1.0, label=f"event: {kind}")
+
+
+def grid(count, title):
+    columns = 2 if count > 1 else 1
+    rows = (count + columns - 1) // columns
+    fig, axes = plt.subplots(rows, columns, figsize=(11, 2.3 * rows + 0.8), sharex=True, squeeze=False)
+    fig.suptitle(title)
+    for ax in axes.flat[count:]:
+        ax.set_visible(False)
+    return fig, list(axes.flat[:count])
+
+
+def save(fig, out, stem, written):
+    fig.tight_layout()
+    for ext in ("png", "svg"):
+        path = os.path.join(out, f"{stem}.{ext}")
+        fig.savefig(path, metadata={"Date": None} if ext == "svg" else None)
+        written.append(path)
+    plt.close(fig)
+
+
+def plot_all(run_dir, out):
+    summary, names, units, series, events = read_run(run_dir)
+    os.makedirs(out, exist_ok=True)
+    t = series["time"]
+    train = summary.get("train", {})
+    u_f, u_g = train.get("field_limit_m", 0.07), train.get("gauge_limit_m", -0.07)
+    scene = summary.get("scene", {}).get("name", os.path.basename(os.path.normpath(run_dir)))
+    written = []
+    wheels = wheel_names(names)
+
+    if wheels:
+        fig, axes = grid(len(wheels), f"{scene}: vertical displacement of the wheels")
+        for ax, w in zip(axes, wheels):
+            wheelset = w.rsplit(".", 1)[0]
+            if f"{wheelset}.z" in series:
+                ax.plot(t, 100 * series[f"{wheelset}.z"], color="tab:blue", label=f"{wheelset} z")
+            ax.plot(t, 100 * series[f"{w}.lift"], color="tab:orange", label=f"{w} lift")
+            mark_events(ax, events, w)
+            ax.set_title(w)
+            ax.set_ylabel("vertical displacement [cm]")
+            ax.legend(loc="upper left", fontsize=7)
+        for ax in axes[-2:]:
+            ax.set_xlabel("time [s]")
+        save(fig, out, "wheel_vertical", written)
+
+        fig, axes = grid(len(wheels), f"{scene}: wheel-rail relative lateral displacement d_y")
+        for ax, w in zip(axes, wheels):
+            ax.plot(t, 100 * series[f"{w}.d_y"], color="tab:blue", label=f"{w} d_y")
+            ax.axhline(100 * u_f, color="tab:red", linewidth=1.0, label=f"u_F = {100 * u_f:g} cm (field side)")
+            ax.axhline(100 * u_g, color="tab:purple", linewidth=1.0, label=f"u_G = {100 * u_g:g} cm (gauge side)")
+            mark_events(ax, events, w)
+            ax.set_title(w)
+            ax.set_ylabel("d_y [cm]")
+            ax.legend(loc="upper left", fontsize=7)
+        for ax in axes[-2:]:
+            ax.set_xlabel("time [s]")
+        save(fig, out, "wheel_dy", written)
+
+        fig, axes = grid(len(wheels), f"{scene}: derailment coefficient Q/P")
+        for ax, w in zip(axes, wheels):
+            ax.plot(t, series[f"{w}.derailment-coefficient"], color="tab:blue", label=f"{w} Q/P")
+            mark_events(ax, events, w)
+            ax.set_title(w)
+            ax.set_ylabel("Q/P [1]")
+            ax.legend(loc="upper left", fontsize=7)
+        for ax in axes[-2:]:
+            ax.set_xlabel("time [s]")
+        save(fig, out, "derailment_coefficient", written)
+
+    points = censor_points(names)
+    if points:
+        fig, axes = plt.subplots(len(points), 2, figsize=(11, 2.3 * len(points) + 0.8), sharex=True, squeeze=False)
+        fig.suptitle(f"{scene}: censor points, contact displacement and force")
+        for row, p in zip(axes, points):
+            row[0].plot(t, 100 * series[f"{p}.delta"], color="tab:blue", label=f"{p} delta_C")
+            row[0].set_ylabel("delta_C [cm]")
+            force = next((f"{p}{c}" for c in (".contact-force", ".force") if f"{p}{c}" in series), None)
+            if force:
+                unit = units.get(force, "N")
+                scale, label = (1e-3, "kN") if unit == "N" else (1.0, unit)
+                row[1].plot(t, scale * series[force], color="tab:red", label=f"{p} F_C")
+                row[1].set_ylabel(f"F_C [{label}]")
+            for ax in row:
+                mark_events(ax, events)
+                ax.set_title(p)
+                ax.legend(loc="upper left", fontsize=7)
+        for ax in axes[-1]:
+            ax.set_xlabel("time [s]")
+        save(fig, out, "censor_points", written)
+    return summary, events, written
+
+
+def write_report(run_dir, out, report, summary, events):
+    base = os.path.dirname(os.path.abspath(report))
+    rel = lambda path: html.escape(os.path.relpath(os.path.abspath(path), base).replace(os.sep, "/"))
+    e = html.escape
+    train, run, first = summary.get("train", {}), summary.get("run", {}), summary.get("first_derailment")
+    rows = [("scene", summary.get("scene", {}).get("name", "")),
+            ("status", summary.get("status", "")),
+            ("command", summary.get("command", "")),
+            ("speed", f"{train.get('speed_km_per_h', 0):g} km/h"),
+            ("excitation", f"lateral: {summary.get('excitation', {}).get('lateral', '')}; "
+                           f"vertical: {summary.get('excitation', {}).get('vertical', '')}"),
+            ("derailment limits", f"u_F = {100 * train.get('field_limit_m', 0):g} cm, "
+                                  f"u_G = {100 * train.get('gauge_limit_m', 0):g} cm"),
+            ("simulated", f"{run.get('simulated_time_s', 0):g} s in {run.get('wall_time_s', 0):.2f} s wall time"),
+            ("derailed", "yes" if summary.get("derailed") else "no")]
+    if first:
+        rows.append(("first derailment", f"t = {first['time_s']:.4f} s, car {first['car']} wheelset "
+                                         f"{first['wheelset']} {first['wheel']} wheel, {first['side']} side"))
+    if "error" in summary:
+        rows.append(("error", summary["error"].get("message", "")))
+    shown = [ev for ev in events if ev["kind"] not in HIDDEN_EVENTS]
+    hidden = len(events) - len(shown)
+    parts = ["<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
+             f"<title>quakerail run: {e(rows[0][1])}</title>",
+             "<style>body{font-family:sans-serif;margin:2em;max-width:1200px}"
+             "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px 8px;text-align:left}"
+             "figure{display:inline-block;margin:0.5em}img{max-width:100%}</style></head><body>",
+             f"<h1>quakerail run: {e(rows[0][1])}</h1>", "<h2>Summary</h2><table>"]
+    parts += [f"<tr><th>{e(k)}</th><td>{e(str(v))}</td></tr>" for k, v in rows]
+    parts.append("</table><h2>Events</h2>")
+    parts.append(f"<p>{len(shown)} event(s)" + (f"; {hidden} flange-contact start/end events not listed" if hidden else "")
+                 + ".</p><table><tr><th>time [s]</th><th>kind</th><th>car</th><th>wheelset</th><th>wheel</th>"
+                 "<th>side</th><th>value</th><th>unit</th></tr>")
+    for ev in shown:
+        parts.append("<tr>" + "".join(f"<td>{e(str(x))}</td>" for x in (
+            f"{ev['time']:.4f}", ev["kind"], ev["car"], ev["wheelset"], ev["wheel"], ev["side"],
+            ev.get("value", ""), ev.get("unit", ""))) + "</tr>")
+    parts.append("</table>")
+    keyframes_path = os.path.join(out, "keyframes.json")
+    if os.path.isfile(keyframes_path):
+        with open(keyframes_path) as f:
+            keyframes = json.load(f)
+        parts.append("<h2>Key frames</h2>")
+        for k in keyframes:
+            caption = f"t = {k['time_s']:.3f} s, {k['caption']} ({k['camera']})"
+            parts.append(f'<figure><img src="{rel(os.path.join(out, k["file"]))}" alt="{e(caption)}" width="640">'
+                         f"<figcaption>{e(caption)}</figcaption></figure>")
+    parts.append("<h2>Figures</h2>")
+    for stem, caption in (("wheel_vertical", "Vertical displacement of the wheels (wheelset z and wheel lift)"),
+                          ("wheel_dy", "Wheel-rail relative lateral displacement d_y and the limits u_F, u_G"),
+                          ("derailment_coefficient", "Derailment coefficient Q/P"),
+                          ("censor_points", "Censor points: contact displacement and force")):
+        png = os.path.join(out, f"{stem}.png")
+        if os.path.isfile(png):
+            parts.append(f'<figure><img src="{rel(png)}" alt="{e(caption)}"><figcaption>{e(caption)} '
+                         f'(<a href="{rel(os.path.join(out, stem + ".svg"))}">SVG</a>)</figcaption></figure>')
+    parts.append("</body></html>")
+    with open(report, "w") as f:
+        f.write("\n".join(parts) + "\n")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("run_dir")
+    parser.add_argument("--out")
+    parser.add_argument("--report")
+    args = parser.parse_args()
+    out = args.out or os.path.join(args.run_dir, "figures")
+    summary, events, written = plot_all(args.run_dir, out)
+    for path in written:
+        print(path)
+    if args.report:
+        write_report(args.run_dir, out, args.report, summary, events)
+
+
+if __name__ == "__main__":
+    main()
