@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "bodycontact/body_contact.hpp"
 #include "common/constants.hpp"
 
 namespace quakerail::output {
@@ -60,6 +61,22 @@ std::string summary_json(const solver::Simulation& sim, const solver::RunResult&
                                    ".lateral-force"}))
     peaks.push_back({{"channel", p.channel}, {"unit", p.unit}, {"value", p.value}, {"time_s", p.time}});
   j["peaks"] = peaks;
+  // Car body – structure contact: the largest F_C per censor point over every step.
+  if (m.body_contact) {
+    json points = json::array();
+    const auto& records = sim.body_contact_monitor().records();
+    for (size_t p = 0; p < records.size(); ++p) {
+      const auto& r = records[p];
+      points.push_back({{"point", m.body_contact->points[p].name},
+                        {"contacts", r.contacts},
+                        {"max_force_N", r.max_force},
+                        {"max_force_tonf", r.max_force / kStandardGravity / 1000.0},
+                        {"time_s", r.contacts > 0 ? json(r.max_time) : json(nullptr)},
+                        {"surface", r.max_surface >= 0 ? json(m.body_contact->surfaces[r.max_surface].name)
+                                                       : json(nullptr)}});
+    }
+    j["body_contact"] = {{"points", points}};
+  }
   return j.dump(2) + "\n";
 }
 

@@ -157,6 +157,16 @@ std::vector<ElementSpec> build_schema() {
                 positive("length", dim::length, "25 m", "Body length (geometry, censor points)."),
                 positive("width", dim::length, "3.38 m", "Body width."),
                 positive("height", dim::length, "3.65 m", "Roof height above rail top.")},
+               {{"censor-point", 0, -1}}});
+  // Car body – structure contact (MODEL.md §6, docs/model-bodycontact.md).
+  s.push_back({"censor-point",
+               "A contact censor point C on the car body (paper §4.1). Without any, a car body has the "
+               "paper's four corners at CG height: C1 front-left, C2 rear-left, C3 front-right, C4 "
+               "rear-right (±length/2, ±width/2, 0).",
+               {text("name", "", "Label, e.g. C1 (default: C and its 1-based position)."),
+                required("x", dim::length, "Forward of the car body's CG, body frame."),
+                required("y", dim::length, "Left of the CG."),
+                required("z", dim::length, "Above the CG.")},
                {}});
   s.push_back({"bogie",
                "Bogie (truck) frame: rigid, DOF y, z, roll, pitch, yaw; two per car.",
@@ -213,8 +223,8 @@ std::vector<ElementSpec> build_schema() {
                {{"point", 2, -1}}});
   s.push_back({"point",
                "One point of a force–deflection table.",
-               {required("deflection", dim::length, "Deflection (extension positive)."),
-                required("force", dim::force, "Force (tension positive).")},
+               {required("deflection", dim::length, "Deflection (extension positive; in <contact-law>: penetration δ_C)."),
+                required("force", dim::force, "Force (tension positive; in <contact-law>: normal force F_C).")},
                {}});
   s.push_back({"stopper",
                "Bump stop: no force inside ±gap, linear stiffness beyond it.",
@@ -319,7 +329,40 @@ std::vector<ElementSpec> build_schema() {
                "Railway structure. 'rigid': the rails move exactly with the ground (the limit "
                "with no structural modes).",
                {choice("kind", "rigid", "rigid", "Kind of structure.")},
+               {{"contact-surface", 0, -1}}});
+  s.push_back({"contact-surface",
+               "Contact surface Γ for the car body's censor points (paper §4.2): the faces of a mesh on "
+               "one side of the track that face the track, between the lines L1 ('lower') and L2 "
+               "('upper') along the rail. The mesh is in the track frame (x along the track, y left, z "
+               "up from rail top) and moves with the structure.",
+               {text("name", "", "Name, e.g. right-wall (channels, events).", true),
+                path("mesh", "Surface mesh (OBJ, STL, glTF, PLY).", true),
+                choice("side", "left|right", "", "Wall side: left (y > 0) or right (y < 0)."),
+                required("lower", dim::length, "L1: lower bound of Γ above rail top."),
+                required("upper", dim::length, "L2: upper bound of Γ above rail top."),
+                non_negative("repeat", dim::length, "0 m",
+                             "Γ repeats along the rail with this period (e.g. a deck segment's length); 0: "
+                             "once.")},
+               {{"wall-irregularity", 0, -1}, {"contact-law", 0, 1}}});
+  s.push_back({"wall-irregularity",
+               "ε_Γ(x): Γ moved along its normal towards the track by offset + slope·(clamp(x, start, end) "
+               "− start), x the track position (paper §5.2: slope 1/200). Several add up.",
+               {quantity("slope", dim::none, "0", "dε_Γ/dx (towards the track positive)."),
+                quantity("offset", dim::length, "0 m", "Constant part."),
+                quantity("start", dim::length, "0 m", "Track position where the ramp starts."),
+                quantity("end", dim::length, "1e9 m", "Track position where the ramp stops (held beyond).")},
                {}});
+  s.push_back({"contact-law",
+               "F_C(δ_C) per censor point (paper eq. 10) from a table of <point>s (deflection = penetration "
+               "δ_C, force = normal force; linear between points, from (0, 0) to the first, the last "
+               "segment's slope beyond), plus damping and friction. Without points: the assumed default "
+               "table per half length of car body, (δ_C, F_C) = (0.02 m, 20 kN), (0.05 m, 80 kN), "
+               "(0.10 m, 250 kN), (0.20 m, 750 kN) (docs/model-bodycontact.md).",
+               {non_negative("damping", dim::damping, "40 kN*s/m", "Damping on dδ_C/dt (assumed)."),
+                non_negative("friction", dim::none, "0.3", "Friction coefficient along Γ (assumed)."),
+                positive("regularisation-speed", dim::velocity, "0.01 m/s",
+                         "Sliding speed over which friction builds up to μ·F_C.")},
+               {{"point", 0, -1}}});
 
   // --- excitation ----------------------------------------------------------
   s.push_back({"excitation",

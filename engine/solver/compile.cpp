@@ -1,6 +1,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "bodycontact/body_contact.hpp"
 #include "contact/post_derailment.hpp"
 #include "solver/model.hpp"
 #include "vehicle/build_train.hpp"
@@ -120,6 +121,7 @@ Model compile(const scene::Node& scene) {
   }
 
   m.train = vehicle::build_train(scene, *m.track.wheel_rail);
+  m.body_contact = bodycontact::build_body_contact(scene, m.train);
 
   if (const scene::Node* e = scene.child("excitation")) {
     m.ground.lateral = history_of(e->child("lateral"));

@@ -15,7 +15,9 @@ using vehicle::kYaw;
 Scratch::Scratch(const Model& model)
     : generalised_force(Eigen::VectorXd::Zero(model.train.dof_count)),
       history_trial(model.train.history_count, 0.0),
-      wheels(model.train.wheels.size()) {}
+      wheels(model.train.wheels.size()),
+      body_contact(model.body_contact ? bodycontact::BodyContactScratch(*model.body_contact)
+                                      : bodycontact::BodyContactScratch()) {}
 
 void TrackModel::irregularity(const std::vector<Irregularity>& list, double x, double* value, double* slope) {
   double v = 0.0, s = 0.0;
@@ -113,6 +115,11 @@ void evaluate_forces(const Model& model, double time, double dt, const Eigen::Ve
     out.unloading_ratio = (wheel.static_load - P) / wheel.static_load;
     out.derailment_coefficient = P > 1e-3 * wheel.static_load ? f.rail_lateral_force / P : 0.0;
   }
+
+  // Car body – structure contact (MODEL.md §6): censor points against Γ; the
+  // reactions on the (rigid) structure are kept in scratch.body_contact.
+  if (model.body_contact)
+    bodycontact::add_body_contact_forces(*model.body_contact, train, time, x, v, scratch.body_contact, Q);
 }
 
 }  // namespace quakerail::solver

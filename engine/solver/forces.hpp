@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <vector>
 
+#include "bodycontact/body_contact.hpp"
 #include "contact/wheel_rail.hpp"
 #include "solver/model.hpp"
 #include "solver/state.hpp"
@@ -26,6 +27,7 @@ struct Scratch {
   Eigen::VectorXd generalised_force;
   std::vector<double> history_trial;
   std::vector<WheelResult> wheels;
+  bodycontact::BodyContactScratch body_contact;  ///< censor points against Γ (empty without)
   double ground_lateral = 0.0, ground_vertical = 0.0;  ///< m/s^2 at the last evaluation
   explicit Scratch(const Model& model);
 };

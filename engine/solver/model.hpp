@@ -13,6 +13,9 @@
 namespace quakerail::contact {
 class PostDerailmentContact;
 }
+namespace quakerail::bodycontact {
+struct BodyContactModel;
+}
 
 namespace quakerail::solver {
 
@@ -53,6 +56,8 @@ struct Model {
   vehicle::TrainModel train;
   TrackModel track;
   excitation::GroundMotion ground;
+  /// Car body – structure contact (censor points against Γ); null without contact surfaces.
+  std::shared_ptr<const bodycontact::BodyContactModel> body_contact;
   SolverSettings solver;
   OutputSettings output;
 };

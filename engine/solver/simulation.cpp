@@ -54,6 +54,7 @@ Simulation::Simulation(const Model& model)
   const size_t rows = static_cast<size_t>(std::floor(model.solver.duration / sample_period + 1e-9)) + 2;
   history_ = output::TimeHistory(make_channels(), rows);
   events_.reserve(4096);
+  if (model.body_contact) body_contact_monitor_ = bodycontact::ContactMonitor(model.body_contact->points.size());
 }
 
 std::vector<output::Channel> Simulation::make_channels() const {
@@ -78,6 +79,18 @@ std::vector<output::Channel> Simulation::make_channels() const {
       c.push_back({w.name + ".state", "code"});
     }
   if (model_.output.solver) c.push_back({"solver.iterations", "1"});
+  // Car body – structure contact: δ_C, F_C and the surface in contact per censor point.
+  if (model_.body_contact) {
+    for (const auto& p : model_.body_contact->points) {
+      c.push_back({p.name + ".delta", "m"});
+      c.push_back({p.name + ".contact-force", "N"});
+      c.push_back({p.name + ".contact-state", "code"});
+    }
+    for (const auto& s : model_.body_contact->surfaces) {
+      c.push_back({"structure." + s.name + ".reaction-y", "N"});
+      c.push_back({"structure." + s.name + ".reaction-z", "N"});
+    }
+  }
   return c;
 }
 
@@ -109,6 +122,18 @@ void Simulation::record() {
                  : ws.lifted ? 2 : ws.flange_contact ? 1 : 0;
     }
   if (model_.output.solver) row[i++] = last_iterations_;
+  if (model_.body_contact) {
+    // contact-state: 0 free, k = in contact with the k-th contact surface (1-based)
+    for (const auto& r : scratch_.body_contact.points) {
+      row[i++] = r.delta;
+      row[i++] = r.force;
+      row[i++] = r.surface + 1;
+    }
+    for (const auto& reaction : scratch_.body_contact.reactions) {
+      row[i++] = reaction.y();
+      row[i++] = reaction.z();
+    }
+  }
 }
 
 void Simulation::update_events() {
@@ -169,6 +194,26 @@ void Simulation::update_events() {
   }
 }
 
+void Simulation::update_body_contact_events() {
+  if (!model_.body_contact) return;
+  const auto& points = model_.body_contact->points;
+  const auto& surfaces = model_.body_contact->surfaces;
+  for (size_t p = 0; p < points.size(); ++p) {
+    const bodycontact::PointResult& r = scratch_.body_contact.points[p];
+    const auto change = body_contact_monitor_.update(p, state_.time, r);
+    if (change == bodycontact::ContactMonitor::Change::None || events_.size() + 2 > events_.capacity()) continue;
+    const auto& record = body_contact_monitor_.records()[p];
+    const std::string& surface = surfaces[record.surface].name;
+    if (change == bodycontact::ContactMonitor::Change::Start) {
+      events_.push_back({state_.time, "body-contact", points[p].car + 1, 0, points[p].label, surface, r.delta, "m"});
+    } else {
+      events_.push_back({record.peak_time, "body-contact-peak", points[p].car + 1, 0, points[p].label, surface,
+                         record.peak_force, "N"});
+      events_.push_back({state_.time, "body-contact-end", points[p].car + 1, 0, points[p].label, surface, 0.0, "m"});
+    }
+  }
+}
+
 void Simulation::set_initial_state(const Eigen::VectorXd& position, const Eigen::VectorXd& velocity) {
   if (state_.steps != 0)
     throw PhaseError("Simulation::set_initial_state: called after the run has started (at t = " +
@@ -198,6 +243,7 @@ RunResult Simulation::run(const std::function<void(double)>& progress, double un
   if (state_.steps == 0) {
     integrator_.initial_acceleration(state_.time, state_.position, state_.velocity, state_.acceleration, force);
     update_events();
+    update_body_contact_events();
     record();
   }
   const double dt = model_.solver.time_step;
@@ -231,6 +277,7 @@ RunResult Simulation::run(const std::function<void(double)>& progress, double un
     }
     ++state_.steps;
     update_events();
+    update_body_contact_events();
     if (state_.steps % steps_per_sample_ == 0) record();
     if (progress && state_.steps % report_every == 0) progress(static_cast<double>(state_.steps) / total_steps);
   }

@@ -17,7 +17,8 @@ namespace quakerail::solver {
 /// One event of a run (events.csv).
 struct Event {
   double time = 0.0;
-  std::string kind;    ///< flange-contact, flange-contact-end, wheel-lift, wheel-landing, derailment, touch-down, re-railing
+  std::string kind;    ///< flange-contact, flange-contact-end, wheel-lift, wheel-landing, derailment, touch-down, re-railing,
+                       ///< body-contact, body-contact-end, body-contact-peak (censor point in `wheel`, surface in `side`)
   int car = 0;         ///< 1-based
   int wheelset = 0;    ///< 1-based within the car
   std::string wheel;   ///< left | right
@@ -58,6 +59,8 @@ class Simulation {
   const output::TimeHistory& history() const { return history_; }
   const std::vector<Event>& events() const { return events_; }
   const Model& model() const { return model_; }
+  /// Car body – structure contact per censor point (peak forces, contact count).
+  const bodycontact::ContactMonitor& body_contact_monitor() const { return body_contact_monitor_; }
   /// Per-channel peaks of |value| over the recorded history (with the time).
   struct Peak {
     std::string channel, unit;
@@ -67,6 +70,7 @@ class Simulation {
 
  private:
   void update_events();
+  void update_body_contact_events();
   void record();
   std::vector<output::Channel> make_channels() const;
 
@@ -78,6 +82,7 @@ class Simulation {
   std::vector<Event> events_;
   long steps_per_sample_ = 1;
   int last_iterations_ = 0;
+  bodycontact::ContactMonitor body_contact_monitor_;
 };
 
 }  // namespace quakerail::solver

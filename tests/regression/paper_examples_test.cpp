@@ -1,0 +1,106 @@
+// Regression: the seed paper's two examples (scenes/paper-example-1.xml and
+// -2.xml) through the command-line program, shortened to 3 s (the first wall
+// contacts of our model happen before 2.5 s; the full 8 s is for users), at a
+// 100 Hz output rate. Checks the run completes, the sequence derailment →
+// touch-down → car-body contact, and the contact summary in N and tonf.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct PaperRun {
+  int exit_code = -1;
+  std::string output;
+  json summary;
+  std::vector<std::vector<std::string>> events;  ///< rows of events.csv without the header
+};
+
+PaperRun run_paper_scene(const std::string& scene) {
+  const fs::path out = fs::temp_directory_path() / ("quakerail-paper-" + scene);
+  fs::remove_all(out);
+  const std::string command = std::string(QUAKERAIL_BINARY) + " run " + QUAKERAIL_SOURCE_DIR + "/scenes/" + scene +
+                              ".xml --out " + out.string() +
+                              " --quiet --set solver.duration=3s --set output.rate=100Hz 2>&1";
+  PaperRun r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return r;
+  char buffer[4096];
+  while (fgets(buffer, sizeof buffer, pipe)) r.output += buffer;
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream summary(out / "summary.json");
+  if (summary) r.summary = json::parse(summary);
+  std::ifstream events(out / "events.csv");
+  std::string line;
+  std::getline(events, line);
+  while (std::getline(events, line)) {
+    std::vector<std::string> cells;
+    std::stringstream in(line);
+    std::string cell;
+    while (std::getline(in, cell, ',')) cells.push_back(cell);
+    r.events.push_back(cells);
+  }
+  return r;
+}
+
+/// Time of the first event of `kind` (and surface, for body contacts), or −1.
+double first_event(const PaperRun& r, const std::string& kind, const std::string& side = "") {
+  for (const auto& e : r.events)
+    if (e.size() > 5 && e[1] == kind && (side.empty() || e[5] == side)) return std::stod(e[0]);
+  return -1.0;
+}
+
+void expect_contact_summary(const PaperRun& r) {
+  ASSERT_TRUE(r.summary.contains("body_contact")) << r.output;
+  const json& points = r.summary["body_contact"]["points"];
+  ASSERT_EQ(points.size(), 4u);
+  const char* names[] = {"car1.carbody.C1", "car1.carbody.C2", "car1.carbody.C3", "car1.carbody.C4"};
+  double largest = 0.0;
+  for (size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(points[i]["point"], names[i]);
+    const double newtons = points[i]["max_force_N"], tonf = points[i]["max_force_tonf"];
+    EXPECT_NEAR(tonf, newtons / 9806.65, 1e-9 * (1 + newtons));
+    largest = std::max(largest, newtons);
+  }
+  // A car body striking a wall: tens to hundreds of kN per half car length, not zero, not absurd.
+  EXPECT_GT(largest, 10e3);
+  EXPECT_LT(largest, 5e6);
+}
+
+TEST(PaperExamples, Example1SideWalls) {
+  const PaperRun r = run_paper_scene("paper-example-1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.summary["status"], "completed");
+  ASSERT_TRUE(r.summary["derailed"].get<bool>());
+  const double derailment = first_event(r, "derailment"), touch_down = first_event(r, "touch-down");
+  const double wall = first_event(r, "body-contact");
+  EXPECT_GT(derailment, 0.0);
+  EXPECT_GE(touch_down, derailment);
+  EXPECT_GT(wall, touch_down) << "the car body should strike a wall after the wheels have come off";
+  expect_contact_summary(r);
+}
+
+TEST(PaperExamples, Example2LeaningRightWallIsStruckFirstThenTheLeft) {
+  const PaperRun r = run_paper_scene("paper-example-2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.summary["status"], "completed");
+  ASSERT_TRUE(r.summary["derailed"].get<bool>());
+  const double right = first_event(r, "body-contact", "right-wall");
+  const double left = first_event(r, "body-contact", "left-wall");
+  EXPECT_GT(right, 0.0);
+  EXPECT_GT(left, right) << "paper §5.2: the right wall first, then the left";
+  expect_contact_summary(r);
+}
+
+}  // namespace
