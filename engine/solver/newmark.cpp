@@ -1,6 +1,7 @@
 #include "solver/newmark.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "common/error.hpp"
 
@@ -91,9 +92,11 @@ StepReport NewmarkIntegrator::substep(int level, double t, Eigen::VectorXd& x, E
       return report;
     }
     // Converged when the iterate moves by less than tolerance × the step's own
-    // change, with a floor of 1 µm (or µrad) so that a body at rest converges.
+    // change, with a floor of 1 µm (or µrad) so that a body at rest converges,
+    // and never asking for less than round-off of the positions themselves.
     const double change = fraction * newton_step_.lpNorm<Eigen::Infinity>();
-    if (change <= settings_.tolerance * std::max((x_iterate_ - x).lpNorm<Eigen::Infinity>(), 1e-6)) {
+    const double round_off = 8 * std::numeric_limits<double>::epsilon() * x_iterate_.lpNorm<Eigen::Infinity>();
+    if (change <= std::max(settings_.tolerance * std::max((x_iterate_ - x).lpNorm<Eigen::Infinity>(), 1e-6), round_off)) {
       report.converged = true;
       break;
     }
