@@ -50,7 +50,11 @@ std::string summary_json(const solver::Simulation& sim, const solver::RunResult&
   for (const auto& e : sim.events()) {
     events.push_back({{"time_s", e.time}, {"kind", e.kind}, {"car", e.car}, {"wheelset", e.wheelset},
                       {"wheel", e.wheel}, {"side", e.side}, {"value", e.value}, {"unit", e.unit}});
-    if (e.kind == "derailment" && first_derailment.is_null())
+    // With rigid rails both wheels of a wheelset pass their limits in the same
+    // step; the one that climbed (field side) is the derailment to report.
+    const bool same_wheelset_as_first = !first_derailment.is_null() && first_derailment["time_s"] == e.time &&
+                                        first_derailment["car"] == e.car && first_derailment["wheelset"] == e.wheelset;
+    if (e.kind == "derailment" && (first_derailment.is_null() || (same_wheelset_as_first && e.side == "field")))
       first_derailment = {{"time_s", e.time}, {"car", e.car}, {"wheelset", e.wheelset}, {"wheel", e.wheel}, {"side", e.side}};
   }
   j["events"] = events;
