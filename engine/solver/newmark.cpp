@@ -119,6 +119,9 @@ StepReport NewmarkIntegrator::substep(int level, double t, Eigen::VectorXd& x, E
     }
   }
   if (!report.converged) {
+    Eigen::Index worst = 0;
+    newton_step_.cwiseAbs().maxCoeff(&worst);
+    report.worst_dof = static_cast<int>(worst);
     if (reuse_jacobian) jacobian_level_ = -1;  // a stale Jacobian may be why
     return report;
   }

@@ -29,6 +29,7 @@ struct StepReport {
   int iterations = 0;
   int subdivisions = 0;  ///< depth reached (0 = not subdivided)
   bool finite = true;
+  int worst_dof = -1;    ///< when not converged: the DOF whose iterate still moved most
 };
 
 /// Generic Newmark integrator with fixed-point iteration for

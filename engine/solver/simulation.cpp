@@ -260,13 +260,14 @@ RunResult Simulation::run(const std::function<void(double)>& progress, double un
       result.status = RunStatus::Failed;
       result.failure_time = state_.time;
       // Name the body whose motion went wrong first.
-      std::string place = "the train";
+      std::string place = report.worst_dof >= 0 ? model_.train.dof_names[report.worst_dof] : "the train";
       for (int d = 0; d < model_.train.dof_count; ++d)
         if (!std::isfinite(state_.position[d]) || !std::isfinite(state_.velocity[d])) {
           place = model_.train.dof_names[d];
           break;
         }
-      const std::string cause = !report.finite || place != "the train"
+      const bool non_finite = !report.finite || !state_.position.allFinite() || !state_.velocity.allFinite();
+      const std::string cause = non_finite
                                     ? "the solution became non-finite (NaN or Inf)"
                                     : "the iteration did not converge within " +
                                           std::to_string(model_.solver.max_iterations) + " iterations after " +
