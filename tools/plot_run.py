@@ -1,10 +1,10 @@
 #!/usr/bin/python3
 """Paper-style time-history figures of a quakerail run directory, with matplotlib.
 
-Usage: plot_run.py RUN_DIR [--out DIR] [--report RUN_DIR/report.html]
+Usage: plot_run.py RUN_DIR [--out DIR] [--from T] [--to T] [--report RUN_DIR/report.html]
 
 Writes, as PNG and SVG, into DIR (default RUN_DIR/figures):
-  wheel_vertical   per wheel: wheelset vertical displacement z and the wheel's lift
+  wheel_vertical   per wheel: its vertical displacement (wheelset z + b0·roll, + left) and lift
                    (the seed paper's Figs. 9 and 13)
   wheel_dy         per wheel: d_y with the derailment limits u_F and u_G (Figs. 10, 14)
   derailment_coefficient  per wheel: Q/P
@@ -42,16 +42,20 @@ except ImportError as error:  # pragma: no cover
     fail("matplotlib", f"expected matplotlib and numpy (Debian: python3-matplotlib), found: {error}", EXIT_FAILED)
 
 # Text stays text in the SVG files (searchable, and checked by the tests).
-matplotlib.rcParams.update({"svg.fonttype": "none", "figure.dpi": 100, "axes.grid": True,
+matplotlib.rcParams.update({"svg.fonttype": "none", "figure.dpi": 90, "savefig.dpi": 90, "axes.grid": True,
                             "grid.alpha": 0.3, "font.size": 9})
 
-EVENT_STYLE = {  # kind -> (colour, line style); others are grey
+EVENT_STYLE = {  # kind -> (colour, line style); other kinds are grey
     "derailment": ("tab:red", "--"),
-    "wheel-landing": ("tab:green", ":"),
-    "wheel-lift": ("tab:orange", ":"),
-    "wall-contact": ("tab:purple", "--"),
+    "touch-down": ("tab:brown", ":"),
+    "re-railing": ("tab:green", "--"),
+    "body-contact": ("tab:purple", ":"),
+    "body-contact-peak": ("tab:purple", "--"),
 }
+# Shown in the report's table but not as markers: contact chatter that would
+# hide the curves (lift/landing repeat every few ms while a wheel climbs).
 HIDDEN_EVENTS = {"flange-contact", "flange-contact-end"}
+UNMARKED_EVENTS = HIDDEN_EVENTS | {"wheel-lift", "wheel-landing", "body-contact-end"}
 
 
 def read_run(run_dir):
@@ -105,21 +109,30 @@ def censor_points(names):
     return [n[: -len(".delta")] for n in names if re.match(r"^car\d+\.carbody\.[^.]+\.delta$", n)]
 
 
-def mark_events(ax, events, wheel=None):
-    """Vertical lines at events (of this wheel, plus every derailment); one collection per kind."""
+def mark_events(ax, events, subject):
+    """Vertical lines at the events of `subject` (a wheel "car1.wheelset1.left" or
+    a censor point "car1.carbody.C1"), and at the run's first derailment."""
     times = {}
+    first = next((e for e in events if e["kind"] == "derailment"), None)
+    if first is not None:
+        times["first derailment"] = [first["time"]]
     for e in events:
         kind = e["kind"]
-        if kind in HIDDEN_EVENTS:
+        if kind in UNMARKED_EVENTS:
             continue
-        name = f"car{e['car']}.wheelset{e['wheelset']}.{e['wheel']}"
-        if wheel is not None and name != wheel and kind != "derailment":
-            continue
-        times.setdefault(kind, []).append(e["time"])
-    for kind, ts in times.items():
-        colour, style = EVENT_STYLE.get(kind, ("0.5", ":"))
+        wheel = f"car{e['car']}.wheelset{e['wheelset']}.{e['wheel']}"
+        point = f"car{e['car']}.carbody.{e['wheel']}"
+        if subject in (wheel, point):
+            times.setdefault(f"event: {kind}", []).append(e["time"])
+    for label, ts in times.items():
+        kind = label.removeprefix("event: ")
+        colour, style = ("black", "-.") if label == "first derailment" else EVENT_STYLE.get(kind, ("0.5", ":"))
         ax.vlines(ts, 0, 1, transform=ax.get_xaxis_transform(), colors=colour, linestyles=style,
-                  linewidth=1.0, label=f"event: {kind}")
+                  linewidth=0.9, label=label)
+
+
+def legend(ax):
+    ax.legend(loc="upper left", fontsize=6, ncol=2, framealpha=0.6)
 
 
 def grid(count, title):
@@ -141,12 +154,24 @@ def save(fig, out, stem, written):
     plt.close(fig)
 
 
-def plot_all(run_dir, out):
+def plot_all(run_dir, out, start=None, end=None):
     summary, names, units, series, events = read_run(run_dir)
     os.makedirs(out, exist_ok=True)
+    if start is not None or end is not None:  # a time window
+        keep = np.ones(len(series["time"]), dtype=bool)
+        if start is not None:
+            keep &= series["time"] >= start - 1e-9
+        if end is not None:
+            keep &= series["time"] <= end + 1e-9
+        if not keep.any():
+            fail(run_dir, f"--from/--to: expected a window within the run ({series['time'][0]:g} to "
+                 f"{series['time'][-1]:g} s), found {start} to {end} s")
+        series = {name: values[keep] for name, values in series.items()}
+        events = [e for e in events if (start is None or e["time"] >= start) and (end is None or e["time"] <= end)]
     t = series["time"]
     train = summary.get("train", {})
     u_f, u_g = train.get("field_limit_m", 0.07), train.get("gauge_limit_m", -0.07)
+    half_spacing = train.get("contact_half_spacing_m", 0.7465)
     scene = summary.get("scene", {}).get("name", os.path.basename(os.path.normpath(run_dir)))
     written = []
     wheels = wheel_names(names)
@@ -154,14 +179,18 @@ def plot_all(run_dir, out):
     if wheels:
         fig, axes = grid(len(wheels), f"{scene}: vertical displacement of the wheels")
         for ax, w in zip(axes, wheels):
-            wheelset = w.rsplit(".", 1)[0]
+            wheelset, side = w.rsplit(".", 1)
             if f"{wheelset}.z" in series:
-                ax.plot(t, 100 * series[f"{wheelset}.z"], color="tab:blue", label=f"{wheelset} z")
+                # The wheel's vertical displacement: wheelset z ± b0·roll (left +).
+                z = series[f"{wheelset}.z"]
+                if f"{wheelset}.roll" in series:
+                    z = z + (1 if side == "left" else -1) * half_spacing * series[f"{wheelset}.roll"]
+                ax.plot(t, 100 * z, color="tab:blue", label=f"{w} vertical displacement")
             ax.plot(t, 100 * series[f"{w}.lift"], color="tab:orange", label=f"{w} lift")
             mark_events(ax, events, w)
             ax.set_title(w)
             ax.set_ylabel("vertical displacement [cm]")
-            ax.legend(loc="upper left", fontsize=7)
+            legend(ax)
         for ax in axes[-2:]:
             ax.set_xlabel("time [s]")
         save(fig, out, "wheel_vertical", written)
@@ -174,7 +203,7 @@ def plot_all(run_dir, out):
             mark_events(ax, events, w)
             ax.set_title(w)
             ax.set_ylabel("d_y [cm]")
-            ax.legend(loc="upper left", fontsize=7)
+            legend(ax)
         for ax in axes[-2:]:
             ax.set_xlabel("time [s]")
         save(fig, out, "wheel_dy", written)
@@ -185,7 +214,7 @@ def plot_all(run_dir, out):
             mark_events(ax, events, w)
             ax.set_title(w)
             ax.set_ylabel("Q/P [1]")
-            ax.legend(loc="upper left", fontsize=7)
+            legend(ax)
         for ax in axes[-2:]:
             ax.set_xlabel("time [s]")
         save(fig, out, "derailment_coefficient", written)
@@ -204,9 +233,9 @@ def plot_all(run_dir, out):
                 row[1].plot(t, scale * series[force], color="tab:red", label=f"{p} F_C")
                 row[1].set_ylabel(f"F_C [{label}]")
             for ax in row:
-                mark_events(ax, events)
+                mark_events(ax, events, p)
                 ax.set_title(p)
-                ax.legend(loc="upper left", fontsize=7)
+                legend(ax)
         for ax in axes[-1]:
             ax.set_xlabel("time [s]")
         save(fig, out, "censor_points", written)
@@ -261,7 +290,7 @@ def write_report(run_dir, out, report, summary, events):
             parts.append(f'<figure><img src="{rel(os.path.join(out, k["file"]))}" alt="{e(caption)}" width="640">'
                          f"<figcaption>{e(caption)}</figcaption></figure>")
     parts.append("<h2>Figures</h2>")
-    for stem, caption in (("wheel_vertical", "Vertical displacement of the wheels (wheelset z and wheel lift)"),
+    for stem, caption in (("wheel_vertical", "Vertical displacement of the wheels (wheelset z ± b0·roll, and the wheel lift)"),
                           ("wheel_dy", "Wheel-rail relative lateral displacement d_y and the limits u_F, u_G"),
                           ("derailment_coefficient", "Derailment coefficient Q/P"),
                           ("censor_points", "Censor points: contact displacement and force")):
@@ -279,9 +308,11 @@ def main():
     parser.add_argument("run_dir")
     parser.add_argument("--out")
     parser.add_argument("--report")
+    parser.add_argument("--from", dest="start", type=float, help="first time shown (s)")
+    parser.add_argument("--to", dest="end", type=float, help="last time shown (s)")
     args = parser.parse_args()
     out = args.out or os.path.join(args.run_dir, "figures")
-    summary, events, written = plot_all(args.run_dir, out)
+    summary, events, written = plot_all(args.run_dir, out, args.start, args.end)
     for path in written:
         print(path)
     if args.report:

@@ -87,13 +87,15 @@ void parse_size(const std::string& text, int* width, int* height) {
 }
 
 /// Runs the plotting script: /usr/bin/python3 (Debian's, with python3-matplotlib).
-int run_plot_script(const std::string& run_directory, const std::string& out, const std::string& report) {
+int run_plot_script(const std::string& run_directory, const std::string& out, const std::string& report,
+                    const std::vector<std::string>& extra = {}) {
   const std::string python = from_environment("QUAKERAIL_PYTHON", "/usr/bin/python3");
   const std::string script = from_environment("QUAKERAIL_PLOT_SCRIPT", QUAKERAIL_PLOT_SCRIPT);
   if (access(python.c_str(), X_OK) != 0)
     throw InputError({python, 0}, "plot: expected Python 3 with matplotlib (Debian: python3-matplotlib), found no interpreter");
   std::vector<std::string> argv{python, script, run_directory, "--out", out};
   if (!report.empty()) argv.insert(argv.end(), {"--report", report});
+  argv.insert(argv.end(), extra.begin(), extra.end());
   const int status = run_program(argv);
   if (status == 2) return kExitBadInput;  // the script printed why
   if (status != 0) {
@@ -136,6 +138,8 @@ CLI::App* add_plot_command(CLI::App& app, PlotCommand& c) {
   CLI::App* s = app.add_subcommand("plot", "Plot the paper-style time histories of a run (PNG and SVG, matplotlib).");
   s->add_option("run_directory", c.run_directory, "Run directory written by `quakerail run`")->required();
   s->add_option("--out", c.out, "Figure directory (default RUN_DIR/figures)");
+  s->add_option("--from", c.from, "First time shown (default: start of the run)");
+  s->add_option("--to", c.to, "Last time shown (default: end of the run)");
   return s;
 }
 
@@ -199,7 +203,10 @@ int run_render(const RenderCommand& c) {
 int run_plot(const PlotCommand& c) {
   require_run_files(c.run_directory);
   const std::string out = c.out.empty() ? (fs::path(c.run_directory) / "figures").string() : c.out;
-  return run_plot_script(c.run_directory, out, "");
+  std::vector<std::string> window;
+  if (!c.from.empty()) window.insert(window.end(), {"--from", std::to_string(parse_time(c.from, "--from"))});
+  if (!c.to.empty()) window.insert(window.end(), {"--to", std::to_string(parse_time(c.to, "--to"))});
+  return run_plot_script(c.run_directory, out, "", window);
 }
 
 int run_report(const ReportCommand& c) {

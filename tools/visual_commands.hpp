@@ -23,6 +23,7 @@ struct RenderCommand {
 struct PlotCommand {
   std::string run_directory;
   std::string out;  ///< default RUN_DIR/figures
+  std::string from, to;  ///< optional time window
 };
 
 struct ReportCommand {

@@ -102,11 +102,18 @@ std::string render_json(const solver::Simulation& sim) {
     bodies.push_back({{"name", b.name}, {"kind", kind}, {"mesh", mesh},
                       {"x_m", t.car_start[b.car] + b.x_offset}, {"z_m", b.cg_height}});
   }
-  // The structure is rigid and wall-less in the current model: rails on the
-  // deck slab ("viaduct_deck.obj" without its walls).
-  json structure = {{"meshes", {"rails.obj"}}, {"deck", "viaduct_deck.obj"}, {"walls", false},
-                    {"segment_length_m", 50.0}};
-  json j = {{"format", 1}, {"speed_m_per_s", t.speed}, {"bodies", bodies}, {"structure", structure}};
+  // The structure is rigid: rails on the deck ("viaduct_deck.obj"), drawn
+  // with its side walls when the scene has contact surfaces, else the slab only.
+  // Censor points: position in the car-body frame, from the CG (m).
+  const auto& contact = sim.model().body_contact;
+  json censor_points = json::array();
+  if (contact)
+    for (const auto& p : contact->points)
+      censor_points.push_back({{"name", p.name}, {"position_m", {p.arm.x(), p.arm.y(), p.arm.z()}}});
+  json structure = {{"meshes", {"rails.obj"}}, {"deck", "viaduct_deck.obj"},
+                    {"walls", contact != nullptr && !contact->surfaces.empty()}, {"segment_length_m", 50.0}};
+  json j = {{"format", 1}, {"speed_m_per_s", t.speed}, {"bodies", bodies}, {"structure", structure},
+            {"censor_points", censor_points}};
   return j.dump(2) + "\n";
 }
 

@@ -402,8 +402,13 @@ const Image& RunFrameRenderer::frame(double time) {
     for (const RunEvent& e : run.events)
       if (e.time <= t + 1e-9 && e.kind != "flange-contact" && e.kind != "flange-contact-end") latest = &e;
     if (latest != nullptr) {
-      std::string where = " car " + latest->car + " wheelset " + latest->wheelset + " " + latest->wheel;
-      if (!latest->side.empty()) where += " (" + latest->side + " side)";
+      // Wheel events name a wheelset (1-based) and a field/gauge side; car-body
+      // contact events a censor point and the surface (wheelset 0).
+      std::string where = " car " + latest->car;
+      if (latest->wheelset != "0") where += " wheelset " + latest->wheelset;
+      where += " " + latest->wheel;
+      if (latest->side == "field" || latest->side == "gauge") where += " (" + latest->side + " side)";
+      else if (!latest->side.empty()) where += " on " + latest->side;
       lines.push_back(format("latest event: t = %.3f s  ", latest->time) + latest->kind + where);
     } else {
       lines.push_back("latest event: none");

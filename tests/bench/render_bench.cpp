@@ -2,10 +2,16 @@
 // elements (car body on the viaduct deck between its side walls), on OSMesa.
 #include <benchmark/benchmark.h>
 
+#include <filesystem>
 #include <string>
 
 #include "geometry/triangle_mesh.hpp"
+#include "output/run_directory.hpp"
 #include "render/renderer.hpp"
+#include "render/run_frames.hpp"
+#include "scene/document.hpp"
+#include "solver/model.hpp"
+#include "solver/simulation.hpp"
 
 namespace {
 
@@ -51,8 +57,46 @@ void BM_RenderCrossSection720p_Supersampling2(benchmark::State& s) { render_car_
 void BM_RenderOrbit720p_Supersampling1(benchmark::State& s) { render_car_and_walls(s, 1, false); }
 void BM_RenderOrbit720p_Supersampling2(benchmark::State& s) { render_car_and_walls(s, 2, false); }
 
+/// `quakerail render` on the paper's scene (paper-excitation-stiff.xml, run
+/// once here): a whole frame per iteration (poses from the time series, 4 car
+/// parts + 8 wheels + tiled deck and rails, overlay text), 1280×720,
+/// supersampling 2 (the command's default), stepping through the run at 0.02 s
+/// from the derailment on.
+void render_run_frames(benchmark::State& state, render::CameraPreset preset) {
+  static const std::string run_directory = [] {
+    const std::string dir = (std::filesystem::temp_directory_path() / "quakerail_render_bench_run").string();
+    const auto scene = scene::read_scene(std::string(QUAKERAIL_SOURCE_DIR) + "/scenes/paper-excitation-stiff.xml",
+                                         {scene::parse_override("solver.duration=2 s")});
+    const solver::Model model = solver::compile(scene);
+    solver::Simulation simulation(model);
+    const solver::RunResult result = simulation.run([](double) {});
+    output::write_run_directory(dir, simulation, result, {});
+    return dir;
+  }();
+  const render::RunRecording run = render::read_run(run_directory);
+  render::RenderSettings settings;
+  settings.width = 1280;
+  settings.height = 720;
+  settings.supersampling = 2;
+  render::RunFrameRenderer frames(run, kMeshes, settings, preset);
+  double t = 1.5;
+  for (auto _ : state) {
+    const render::Image& image = frames.frame(t);
+    benchmark::DoNotOptimize(image.rgb.data());
+    t = t + 0.02 > run.end_time() ? 1.5 : t + 0.02;
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void BM_RenderRunFrame720p_CrossSection(benchmark::State& s) { render_run_frames(s, render::CameraPreset::CrossSection); }
+void BM_RenderRunFrame720p_Side(benchmark::State& s) { render_run_frames(s, render::CameraPreset::Side); }
+void BM_RenderRunFrame720p_Orbit(benchmark::State& s) { render_run_frames(s, render::CameraPreset::Orbit); }
+
 }  // namespace
 
+BENCHMARK(BM_RenderRunFrame720p_CrossSection)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderRunFrame720p_Side)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderRunFrame720p_Orbit)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RenderCrossSection720p_Supersampling1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RenderCrossSection720p_Supersampling2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RenderOrbit720p_Supersampling1)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -93,10 +93,13 @@ TEST_F(RunFramesTest, TheBodyAppearsWhereItsRecordedPoseSays) {
   for (CameraPreset preset : {CameraPreset::CrossSection, CameraPreset::Side}) {
     RunFrameRenderer frames(run, dir_.string(), settings, preset, /*overlay=*/false);
     std::vector<Image> images;
-    for (double t : {0.0, 0.1, 0.2}) {
+    // The body centre from the rows above: nominal (0, 0, 2 m) + (0, y, z).
+    const std::pair<double, Eigen::Vector3d> rows[] = {
+        {0.0, {0.0, 0.0, 2.0}}, {0.1, {0.0, 0.6, 1.7}}, {0.2, {0.0, -0.4, 2.2}}};
+    for (const auto& [t, centre] : rows) {
       const Image image = frames.frame(t);
-      const Eigen::Isometry3d X = frames.pose_at(0, t);
-      const Eigen::Vector2d expected = frames.camera_at(t).project(X.translation(), image.width, image.height);
+      EXPECT_TRUE(frames.pose_at(0, t).translation().isApprox(centre, 1e-12)) << "t = " << t;
+      const Eigen::Vector2d expected = frames.camera_at(t).project(centre, image.width, image.height);
       const Silhouette s = silhouette(image, settings.background);
       ASSERT_GT(s.pixels, 500) << "t = " << t;
       EXPECT_NEAR(s.centroid.x(), expected.x(), 2.0) << "t = " << t;

@@ -163,14 +163,15 @@ TEST_F(VisualCommandsTest, PlotWritesPngAndSvgWithTheExpectedSeries) {
     EXPECT_TRUE(is_png(out / (std::string(stem) + ".png"))) << stem;
     const std::string svg = read_file(out / (std::string(stem) + ".svg"));
     EXPECT_NE(svg.find("<svg"), std::string::npos) << stem;
-    EXPECT_NE(svg.find("event: derailment"), std::string::npos) << stem;
+    EXPECT_NE(svg.find("first derailment"), std::string::npos) << stem;
   }
   const std::string dy = read_file(out / "wheel_dy.svg");
   EXPECT_NE(dy.find("car1.wheelset1.right d_y"), std::string::npos);
   EXPECT_NE(dy.find("u_F = 7 cm"), std::string::npos);
   EXPECT_NE(dy.find("u_G = -7 cm"), std::string::npos);
+  EXPECT_NE(dy.find("event: derailment"), std::string::npos);  // the wheel's own event
   const std::string vertical = read_file(out / "wheel_vertical.svg");
-  EXPECT_NE(vertical.find("car1.wheelset1 z"), std::string::npos);
+  EXPECT_NE(vertical.find("car1.wheelset1.right vertical displacement"), std::string::npos);
   EXPECT_NE(vertical.find("car1.wheelset1.left lift"), std::string::npos);
   const std::string censor = read_file(out / "censor_points.svg");
   for (const char* label : {"car1.carbody.C1 delta_C", "car1.carbody.C3 F_C", "F_C [kN]"})
