@@ -195,3 +195,41 @@ TEST_F(RunFramesTest, MissingOrIncompleteRunDirectoriesAreInputErrors) {
   EXPECT_THROW(parse_camera("top"), InputError);
   EXPECT_EQ(parse_camera("orbit"), CameraPreset::Orbit);
 }
+
+// Censor points: a marker at the point's position, blue without contact,
+// red while its contact force is positive; channels and positions read from
+// the run (render.json "censor_points", "<point>.delta" / ".contact-force").
+TEST_F(RunFramesTest, CensorPointsTurnRedUnderContactForce) {
+  write_box_obj(dir_ / "box.obj", 5.0, 1.5, 1.0);
+  write(dir_ / "render.json", R"({"format": 1, "speed_m_per_s": 0.0,
+      "bodies": [{"name": "car1.carbody", "kind": "carbody", "mesh": "box.obj", "x_m": 0.0, "z_m": 2.0}],
+      "censor_points": [{"name": "car1.carbody.C1", "position_m": [-5.0, 1.5, 0.0]}]})");
+  write(dir_ / "timeseries.csv",
+        "time [s],car1.carbody.y [m],car1.carbody.z [m],car1.carbody.roll [rad],car1.carbody.pitch [rad],"
+        "car1.carbody.yaw [rad],car1.carbody.C1.delta [m],car1.carbody.C1.contact-force [N]\n"
+        "0,0,0,0,0,0,-0.3,0\n0.1,0,0,0,0,0,0.02,150000\n");
+  const RunRecording run = read_run(dir_.string());
+  ASSERT_EQ(run.censor_points.size(), 1u);
+  EXPECT_EQ(run.censor_points[0].name, "car1.carbody.C1");
+  RenderSettings settings;
+  settings.width = 320;
+  settings.height = 240;
+  RunFrameRenderer frames(run, dir_.string(), settings, CameraPreset::CrossSection, false);
+  auto count_blue = [](const Image& image) {
+    int n = 0;
+    for (std::size_t i = 0; i < image.rgb.size(); i += 3)
+      if (image.rgb[i + 2] > 120 && image.rgb[i] < 80 && image.rgb[i + 2] > image.rgb[i + 1] + 40) ++n;
+    return n;
+  };
+  auto count_reddish = [](const Image& image) {  // red, as shaded by the lights
+    int n = 0;
+    for (std::size_t i = 0; i < image.rgb.size(); i += 3)
+      if (image.rgb[i] > 80 && image.rgb[i] > 2.5 * image.rgb[i + 1] && image.rgb[i] > 2.5 * image.rgb[i + 2]) ++n;
+    return n;
+  };
+  const Image idle = frames.frame(0.0), loaded = frames.frame(0.1);
+  EXPECT_GT(count_blue(idle), 20);
+  EXPECT_EQ(count_reddish(idle), 0);
+  EXPECT_EQ(count_blue(loaded), 0);
+  EXPECT_GT(count_reddish(loaded), count_blue(idle));  // and larger
+}
