@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <fcl/geometry/bvh/BVH_model.h>
-#include <fcl/geometry/shape/sphere.h>
 #include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/detail/gjk_solver_libccd.h>
 #include <fcl/narrowphase/distance.h>
@@ -103,7 +102,20 @@ ContactSurface::ContactSurface(const geometry::TriangleMesh& mesh, const Surface
     x_min_ = std::min(x_min_, v.x());
     x_max_ = std::max(x_max_, v.x());
   }
-  probe_ = std::make_shared<fcl::Sphered>(0.0);
+  // The query point as a one-triangle mesh collapsed to a point: mesh–mesh
+  // distance needs no per-query work on the probe, whereas a sphere probe makes
+  // FCL fit a bounding volume to it (an eigen-decomposition and a small
+  // allocation) on every query — measured as most of the query's cost.
+  {
+    auto point = std::make_shared<Bvh>();
+    const std::vector<Eigen::Vector3d> corners(3, Eigen::Vector3d::Zero());
+    const std::vector<fcl::Triangle> one{fcl::Triangle(0, 1, 2)};
+    point->beginModel(1, 3);
+    point->addSubModel(corners, one);
+    point->endModel();
+    point->computeLocalAABB();
+    probe_ = point;
+  }
   build_bvh();
 }
 

@@ -2,8 +2,9 @@
 // Contact surface Γ on the railway structure (paper §4.2, MODEL.md §6): the
 // faces of a structure mesh that look towards the track on one side, clipped
 // to the band between the lines L1 (lower) and L2 (upper) that run along the
-// rail. Closest points come from FCL (a BVH of OBBRSS nodes); the vertices may
-// be moved and the BVH refitted for a deforming structure.
+// rail. Closest points come from FCL (a BVH of OBBRSS nodes, queried with a
+// one-point mesh); the vertices may be moved and the BVH refitted for a
+// deforming structure.
 #include <Eigen/Core>
 #include <memory>
 #include <string>
@@ -97,7 +98,7 @@ class ContactSurface {
   std::vector<Eigen::Vector3d> triangle_normals_;  ///< outward (towards the track)
   double faces_bottom_ = 0.0, faces_top_ = 0.0, x_min_ = 0.0, x_max_ = 0.0;
   std::shared_ptr<fcl::CollisionGeometry<double>> bvh_;
-  std::shared_ptr<fcl::CollisionGeometry<double>> probe_;  ///< a sphere of radius 0: the query point
+  std::shared_ptr<fcl::CollisionGeometry<double>> probe_;  ///< a one-triangle mesh collapsed to the query point
 };
 
 }  // namespace quakerail::bodycontact

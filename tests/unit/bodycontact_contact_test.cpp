@@ -154,12 +154,10 @@ TEST(BodyContactSurface, RepeatAndIrregularity) {
   EXPECT_NEAR(r.delta_rate, 0.0, 1e-12);
 }
 
-// Our code allocates nothing per query. FCL 0.7 itself allocates twice per
-// mesh–sphere distance: its traversal set-up fits an OBBRSS around the probe
-// sphere through Sphere::getBoundVertices, which returns a std::vector
-// (measured with gdb). This test pins that count so that any allocation we
-// add, or an FCL that drops its own, shows up (docs/model-bodycontact.md).
-TEST(BodyContactSurface, QueryAllocatesOnlyInsideFcl) {
+// A query allocates nothing: the probe is a one-point mesh, so FCL's
+// mesh–mesh distance has no bounding volume to fit to it per query (a sphere
+// probe made FCL allocate twice per query through Sphere::getBoundVertices).
+TEST(BodyContactSurface, QueryAllocatesNothing) {
   const Surface s = make_surface();
   SurfaceQuery query;
   PairResult r;
@@ -169,7 +167,7 @@ TEST(BodyContactSurface, QueryAllocatesOnlyInsideFcl) {
   for (int i = 0; i < 1000; ++i)
     evaluate_pair(s, Eigen::Vector3d(-20.0 + 0.04 * i, -2.05 - 1e-4 * i, 1.7), Eigen::Vector3d(80, -1, 0), query, r);
   g_count_allocations = false;
-  EXPECT_LE(g_allocations.load(), 2 * 1000);
+  EXPECT_EQ(g_allocations.load(), 0);
 }
 
 TEST(BodyContactSurface, RefitFollowsMovedVertices) {
