@@ -51,7 +51,8 @@ void WheelRailContact::evaluate(const WheelRailKinematics& k, WheelRailForces& o
     // face cos γ' can change sign, and the product would fake a penetration.
     if (vertical_approach <= 0 || ca <= 0) continue;
     const double approach = vertical_approach * ca;
-    double normal = std::pow(approach / g.hertz_constant, 1.5);
+    const double relative = approach / g.hertz_constant;
+    double normal = relative * std::sqrt(relative);  // (δ/G)^(3/2)
     if (parameters_.normal_damping > 0) {
       const double approach_rate =
           (table_.rise_slope(zone, k.d_y) * k.d_y_rate - k.d_z_rate - k.roll_rate * eta_c) * ca;
@@ -74,10 +75,11 @@ void WheelRailContact::evaluate(const WheelRailKinematics& k, WheelRailForces& o
 
     const double cube = std::cbrt(normal);
     const double a = g.semi_axis_a * cube, b = g.semi_axis_b * cube, ab = a * b;
+    const double ab_15 = ab * std::sqrt(ab);  // (ab)^(3/2)
     double f_x = -shear_modulus * ab * g.c11 * xi_x;
-    double f_t = -shear_modulus * ab * g.c22 * xi_y - shear_modulus * std::pow(ab, 1.5) * g.c23 * xi_sp;
-    double m_n = shear_modulus * std::pow(ab, 1.5) * g.c23 * xi_y - shear_modulus * ab * ab * g.c33 * xi_sp;
-    const double linear = std::hypot(f_x, f_t);
+    double f_t = -shear_modulus * ab * g.c22 * xi_y - shear_modulus * ab_15 * g.c23 * xi_sp;
+    double m_n = shear_modulus * ab_15 * g.c23 * xi_y - shear_modulus * ab * ab * g.c33 * xi_sp;
+    const double linear = std::sqrt(f_x * f_x + f_t * f_t);
     const double limit = parameters_.friction * normal;
     if (linear > 0 && limit > 0) {
       const double scale = limit * shen_hedrick_elkins(linear / limit) / linear;
