@@ -25,8 +25,7 @@ NewmarkIntegrator::NewmarkIntegrator(Eigen::VectorXd mass_diagonal, Eigen::Matri
   saved_x_.assign(settings_.max_subdivisions + 1, Eigen::VectorXd::Zero(n));
   saved_v_ = saved_x_;
   saved_a_ = saved_x_;
-  x_iterate_ = v_iterate_ = a_iterate_ = x_previous_ = force_ = rhs_ = inertia_ = damping_history_ =
-      Eigen::VectorXd::Zero(n);
+  x_iterate_ = v_iterate_ = a_iterate_ = x_previous_ = force_ = Eigen::VectorXd::Zero(n);
   residual_ = residual_perturbed_ = x_perturbed_ = v_perturbed_ = a_perturbed_ = newton_step_ = Eigen::VectorXd::Zero(n);
   jacobian_ = Eigen::MatrixXd::Zero(n, n);
   newton_lu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(n);

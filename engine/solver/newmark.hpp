@@ -70,7 +70,7 @@ class NewmarkIntegrator {
   std::vector<Eigen::PartialPivLU<Eigen::MatrixXd>> factorised_;  // one per subdivision level
   // Scratch, sized once.
   std::vector<Eigen::VectorXd> saved_x_, saved_v_, saved_a_;
-  Eigen::VectorXd x_iterate_, v_iterate_, a_iterate_, x_previous_, force_, rhs_, inertia_, damping_history_;
+  Eigen::VectorXd x_iterate_, v_iterate_, a_iterate_, x_previous_, force_;
   // Newton fallback.
   Eigen::MatrixXd jacobian_;
   int jacobian_level_ = -1;
