@@ -16,6 +16,8 @@
 #include "scene/schema.hpp"
 #include "solver/model.hpp"
 #include "solver/simulation.hpp"
+#include "study/study.hpp"
+#include "study_command.hpp"
 #include "vehicle/modes.hpp"
 #include "visual_commands.hpp"
 
@@ -79,7 +81,15 @@ int main(int argc, char** argv) {
   modes->add_option("scene", scene_path, "Scene file (XML)")->required();
   modes->add_option("--set", sets, "Override a scene value: PATH=VALUE; repeatable");
 
-  app.add_subcommand("schema", "Print the scene format reference (Markdown), generated from the schema.");
+  CLI::App* schema = app.add_subcommand("schema", "Print the scene format reference (Markdown), generated from the schema.");
+  bool study_schema = false;
+  schema->add_flag("--study", study_schema, "The study format (docs/study-format.md) instead");
+
+  // Studies: many runs on local cores or MPI ranks (tools/study_command.cpp).
+  quakerail::tools::StudyCommand study_command;
+  quakerail::tools::PlotStudyCommand plot_study_command;
+  quakerail::tools::add_study_command(app, study_command);
+  quakerail::tools::add_plot_study_command(app, plot_study_command);
 
   // Visual outputs of a finished run (tools/visual_commands.cpp).
   quakerail::tools::RenderCommand render_command;
@@ -97,8 +107,21 @@ int main(int argc, char** argv) {
   }
 
   if (app.got_subcommand("schema")) {
-    std::cout << quakerail::scene::schema_markdown();
+    std::cout << (study_schema ? quakerail::study::study_format_markdown() : quakerail::scene::schema_markdown());
     return kExitSuccess;
+  }
+
+  if (app.got_subcommand("study") || app.got_subcommand("plot-study")) {
+    try {
+      if (app.got_subcommand("study")) return quakerail::tools::run_study(study_command);
+      return quakerail::tools::run_plot_study(plot_study_command);
+    } catch (const quakerail::InputError& e) {
+      std::cerr << e.what() << "\n";
+      return kExitBadInput;
+    } catch (const std::exception& e) {
+      std::cerr << "quakerail: internal error: " << e.what() << "\n";
+      return kExitSimulationFailed;
+    }
   }
 
   if (app.got_subcommand("render") || app.got_subcommand("plot") || app.got_subcommand("report")) {

@@ -12,6 +12,17 @@ namespace quakerail::output {
 
 using nlohmann::json;
 
+const solver::Event* first_derailment(const std::vector<solver::Event>& events) {
+  const solver::Event* first = nullptr;
+  for (const auto& e : events) {
+    if (e.kind != "derailment") continue;
+    const bool same_wheelset_as_first =
+        first && first->time == e.time && first->car == e.car && first->wheelset == e.wheelset;
+    if (!first || (same_wheelset_as_first && e.side == "field")) first = &e;
+  }
+  return first;
+}
+
 std::string summary_json(const solver::Simulation& sim, const solver::RunResult& r, const RunInfo& info) {
   const solver::Model& m = sim.model();
   json j;
@@ -46,20 +57,15 @@ std::string summary_json(const solver::Simulation& sim, const solver::RunResult&
               {"jacobian_evaluations", r.jacobian_evaluations},
               {"real_time_factor", r.wall_time > 0 ? r.simulated_time / r.wall_time : 0.0}};
   json events = json::array();
-  json first_derailment = nullptr;
-  for (const auto& e : sim.events()) {
+  for (const auto& e : sim.events())
     events.push_back({{"time_s", e.time}, {"kind", e.kind}, {"car", e.car}, {"wheelset", e.wheelset},
                       {"wheel", e.wheel}, {"side", e.side}, {"value", e.value}, {"unit", e.unit}});
-    // With rigid rails both wheels of a wheelset pass their limits in the same
-    // step; the one that climbed (field side) is the derailment to report.
-    const bool same_wheelset_as_first = !first_derailment.is_null() && first_derailment["time_s"] == e.time &&
-                                        first_derailment["car"] == e.car && first_derailment["wheelset"] == e.wheelset;
-    if (e.kind == "derailment" && (first_derailment.is_null() || (same_wheelset_as_first && e.side == "field")))
-      first_derailment = {{"time_s", e.time}, {"car", e.car}, {"wheelset", e.wheelset}, {"wheel", e.wheel}, {"side", e.side}};
-  }
+  json first = nullptr;
+  if (const solver::Event* e = first_derailment(sim.events()))
+    first = {{"time_s", e->time}, {"car", e->car}, {"wheelset", e->wheelset}, {"wheel", e->wheel}, {"side", e->side}};
   j["events"] = events;
-  j["derailed"] = !first_derailment.is_null();
-  j["first_derailment"] = first_derailment;
+  j["derailed"] = !first.is_null();
+  j["first_derailment"] = first;
   json peaks = json::array();
   for (const auto& p : sim.peaks({".d_y", ".lift", ".derailment-coefficient", ".unloading-ratio", ".normal-force",
                                    ".lateral-force"}))

@@ -22,6 +22,11 @@ void write_run_directory(const std::string& directory, const solver::Simulation&
 /// render.json: body nominal positions and meshes for `quakerail render`.
 std::string render_json(const solver::Simulation& simulation);
 
+/// The first derailment of a run, or null: with rigid rails both wheels of a
+/// wheelset pass their limits in the same step, and the one that climbed
+/// (field side) is the derailment to report. Shared by summary.json and studies.
+const solver::Event* first_derailment(const std::vector<solver::Event>& events);
+
 /// The summary as JSON text (also used by tests).
 std::string summary_json(const solver::Simulation& simulation, const solver::RunResult& result, const RunInfo& info);
 

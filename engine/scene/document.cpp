@@ -202,7 +202,7 @@ std::string describe_expected_children(const ElementSpec& parent) {
 
 class DocumentBuilder {
  public:
-  static Node build(const RawNode& raw, const ElementSpec& spec) {
+  static Node build(const RawNode& raw, const ElementSpec& spec, const std::vector<ElementSpec>& elements) {
     Node node;
     node.name_ = raw.name;
     node.where_ = raw.where;
@@ -233,12 +233,12 @@ class DocumentBuilder {
     }
     for (const auto& c : raw.children) {
       const ChildSpec* cs = spec.find_child(c.name);
-      const ElementSpec* ces = find_element(c.name);
+      const ElementSpec* ces = find_element(elements, c.name);
       if (!cs || !ces)
         throw InputError(c.where, (ces ? "element " : "unknown element ") + element_label(c.name) +
                                       " is not allowed in " + label + "; expected " +
                                       describe_expected_children(spec));
-      node.children_.push_back(build(c, *ces));
+      node.children_.push_back(build(c, *ces, elements));
     }
     for (const auto& cs : spec.children) {
       int count = 0;
@@ -400,7 +400,7 @@ Node default_node(std::string_view element) {
   RawNode raw;
   raw.name = std::string(element);
   raw.where = {"<defaults>", 0};
-  return DocumentBuilder::build(raw, *spec);
+  return DocumentBuilder::build(raw, *spec, scene_schema());
 }
 
 Node read_scene_text(const std::string& xml, const std::string& name, const std::vector<Override>& overrides,
@@ -410,7 +410,19 @@ Node read_scene_text(const std::string& xml, const std::string& name, const std:
   if (raw.name != kRootElement)
     throw InputError(raw.where, "root element is " + element_label(raw.name) + "; expected <scene>");
   for (const auto& o : overrides) apply_override(raw, o);
-  return DocumentBuilder::build(raw, *find_element(kRootElement));
+  return DocumentBuilder::build(raw, *find_element(kRootElement), scene_schema());
+}
+
+Node read_document(const std::string& path, const std::vector<ElementSpec>& elements, std::string_view root,
+                   const std::string& what) {
+  const std::string text = read_file_text(path, {path, 0}, what);
+  std::vector<std::string> include_stack{path};
+  const RawNode raw = parse_document(text, path, fs::path(path).parent_path().string(), 0, include_stack);
+  if (raw.name != root)
+    throw InputError(raw.where, "root element is " + element_label(raw.name) + "; expected " + element_label(root));
+  const ElementSpec* spec = find_element(elements, root);
+  QUAKERAIL_CHECK(spec != nullptr, "no schema element " + std::string(root));
+  return DocumentBuilder::build(raw, *spec, elements);
 }
 
 Node read_scene(const std::string& path, const std::vector<Override>& overrides) {

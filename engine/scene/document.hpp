@@ -77,4 +77,10 @@ Node read_scene_text(const std::string& xml, const std::string& name,
                      const std::vector<Override>& overrides = {},
                      const std::string& base_directory = ".");
 
+/// Reads and validates a file of another format declared like the scene schema
+/// (e.g. a study file): same includes, units, ranges and file:line errors; no
+/// overrides. `what` names the file in "not found" messages.
+Node read_document(const std::string& path, const std::vector<ElementSpec>& elements, std::string_view root,
+                   const std::string& what);
+
 }  // namespace quakerail::scene

@@ -436,8 +436,9 @@ const std::vector<ElementSpec>& scene_schema() {
   return schema;
 }
 
-const ElementSpec* find_element(std::string_view name) {
-  for (const auto& e : scene_schema())
+const ElementSpec* find_element(std::string_view name) { return find_element(scene_schema(), name); }
+const ElementSpec* find_element(const std::vector<ElementSpec>& elements, std::string_view name) {
+  for (const auto& e : elements)
     if (e.name == name) return &e;
   return nullptr;
 }
@@ -485,7 +486,13 @@ std::string schema_markdown() {
        "or by its `name`, `vehicle[shinkansen].carbody.mass`.\n\n"
        "Frames: x along the track in the direction of travel, y lateral to the left, z up "
        "(see docs/notation.md).\n\n";
-  for (const auto& e : scene_schema()) {
+  o << elements_markdown(scene_schema());
+  return o.str();
+}
+
+std::string elements_markdown(const std::vector<ElementSpec>& elements) {
+  std::ostringstream o;
+  for (const auto& e : elements) {
     o << "## `<" << e.name << ">`\n\n" << e.doc << "\n\n";
     if (!e.attributes.empty()) {
       o << "| attribute | type | default | range | description |\n|---|---|---|---|---|\n";

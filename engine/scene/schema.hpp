@@ -50,6 +50,8 @@ struct ElementSpec {
 /// The whole scene schema; the root element is "scene".
 const std::vector<ElementSpec>& scene_schema();
 const ElementSpec* find_element(std::string_view name);
+/// The same lookup in another format declared the same way (study files).
+const ElementSpec* find_element(const std::vector<ElementSpec>& elements, std::string_view name);
 inline constexpr std::string_view kRootElement = "scene";
 /// Any element may contain <include file="..."/>, replaced by the root element
 /// of the named file (which must be an element allowed at that place).
@@ -57,5 +59,7 @@ inline constexpr std::string_view kIncludeElement = "include";
 
 /// The format reference (Markdown), generated from the schema.
 std::string schema_markdown();
+/// One section per element (attributes table, children), as in schema_markdown.
+std::string elements_markdown(const std::vector<ElementSpec>& elements);
 
 }  // namespace quakerail::scene

@@ -281,6 +281,10 @@ RunResult Simulation::run(const std::function<void(double)>& progress, double un
     update_body_contact_events();
     if (state_.steps % steps_per_sample_ == 0) record();
     if (progress && state_.steps % report_every == 0) progress(static_cast<double>(state_.steps) / total_steps);
+    if (stop_ && stop_(*this)) {
+      result.stopped = true;
+      break;
+    }
   }
   result.simulated_time = state_.time;
   result.steps = state_.steps;

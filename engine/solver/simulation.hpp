@@ -39,6 +39,7 @@ struct RunResult {
   long steps = 0, iterations = 0, subdivided_steps = 0;
   int max_iterations_in_a_step = 0;
   long jacobian_evaluations = 0;  ///< finite-difference Jacobians (modified Newton)
+  bool stopped = false;           ///< ended early by the stop_when predicate
 };
 
 class Simulation {
@@ -54,6 +55,9 @@ class Simulation {
   /// PhaseError after run() has taken one, std::invalid_argument on a size
   /// mismatch or a non-finite value.
   void set_initial_state(const Eigen::VectorXd& position, const Eigen::VectorXd& velocity);
+  /// Ends run() after the first step at which `stop(*this)` holds, e.g. at the
+  /// first derailment when only whether and when matter (studies).
+  void stop_when(std::function<bool(const Simulation&)> stop) { stop_ = std::move(stop); }
 
   const State& state() const { return state_; }
   const output::TimeHistory& history() const { return history_; }
@@ -83,6 +87,7 @@ class Simulation {
   long steps_per_sample_ = 1;
   int last_iterations_ = 0;
   bodycontact::ContactMonitor body_contact_monitor_;
+  std::function<bool(const Simulation&)> stop_;
 };
 
 }  // namespace quakerail::solver

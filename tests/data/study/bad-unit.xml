@@ -1,0 +1,5 @@
+<?xml version="1.0"?>
+<study name="bad-unit">
+  <scene file="../../../scenes/paper-excitation-stiff.xml"/>
+  <parameter path="excitation.lateral.sine.amplitude" values="1 m/s^2, 2 km/h"/>
+</study>
