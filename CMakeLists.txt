@@ -11,6 +11,7 @@ endif()
 
 option(QUAKERAIL_BUILD_TESTS "Build the test suite" ON)
 option(QUAKERAIL_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(QUAKERAIL_FUZZ "Build the libFuzzer targets of the input readers (clang only, tools/fuzz.sh)" OFF)
 
 # --- dependencies: Debian packages only, found by CMake config files or pkg-config
 find_package(PkgConfig REQUIRED)
@@ -40,4 +41,8 @@ if(QUAKERAIL_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+if(QUAKERAIL_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -4,6 +4,7 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -53,6 +54,32 @@ TriangleMesh transformed(const TriangleMesh& mesh, const Eigen::Isometry3d& pose
   return moved;
 }
 
+namespace {
+
+// assimp 5.2's PLY reader loops without end on a header that never closes
+// (found by fuzzing): check the header ourselves before handing the file over.
+void check_ply_header(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char magic[4] = {};
+  in.read(magic, 4);
+  // A PLY file's first line is "ply".
+  if (in.gcount() < 4 || magic[0] != 'p' || magic[1] != 'l' || magic[2] != 'y' || (magic[3] != '\n' && magic[3] != '\r'))
+    return;
+  if (magic[3] == '\r') in.get();
+  constexpr std::size_t kMaxHeaderLines = 10000;
+  std::string line;
+  int number = 1;
+  for (std::size_t i = 0; i < kMaxHeaderLines && std::getline(in, line); ++i) {
+    ++number;
+    while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t')) line.pop_back();
+    if (line == "end_header") return;
+  }
+  throw InputError({path, number}, "PLY header: expected a line 'end_header' closing the header, found " +
+                                       std::string(in ? "none in the first 10000 lines" : "end of file"));
+}
+
+}  // namespace
+
 TriangleMesh load_mesh(const std::string& path, const MeshLoadOptions& options) {
   const SourceLocation where{path, 0};
   std::error_code error;
@@ -67,12 +94,22 @@ TriangleMesh load_mesh(const std::string& path, const MeshLoadOptions& options) 
   if (!(options.scale > 0.0) || !std::isfinite(options.scale))
     throw InputError(where, "mesh scale: expected a positive factor, found " + std::to_string(options.scale));
 
+  // Only the formats we document: assimp's other importers are not needed and
+  // some abort on malformed files (the OFF reader, found by fuzzing).
+  std::string extension = std::filesystem::path(path).extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (extension != ".obj" && extension != ".stl" && extension != ".ply" && extension != ".gltf" && extension != ".glb")
+    throw InputError(where, "mesh file: expected an OBJ, STL, PLY or glTF file (.obj, .stl, .ply, .gltf, .glb), found '" +
+                                (extension.empty() ? std::string("no extension") : extension) + "'");
+  check_ply_header(path);
+
   Assimp::Importer importer;
   importer.SetPropertyFloat(AI_CONFIG_PP_GSN_MAX_SMOOTHING_ANGLE, static_cast<float>(options.crease_angle_deg));
   // Drop points and lines after triangulation; bake node transforms into vertices.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   const unsigned flags = aiProcess_Triangulate | aiProcess_GenSmoothNormals | aiProcess_JoinIdenticalVertices |
-                         aiProcess_PreTransformVertices | aiProcess_SortByPType | aiProcess_FindDegenerates;
+                         aiProcess_PreTransformVertices | aiProcess_SortByPType | aiProcess_FindDegenerates |
+                         aiProcess_ValidateDataStructure;  // rejects bad indices before the steps that assert on them
   const aiScene* scene = importer.ReadFile(path, flags);
   if (scene == nullptr) {
     std::string reason = importer.GetErrorString();
