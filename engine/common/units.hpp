@@ -32,6 +32,10 @@ inline constexpr Dimension inertia{2, 1, 0, 0};                  // kg·m^2
 inline constexpr Dimension pressure{-1, 1, -2, 0};               // Pa
 inline constexpr Dimension density{-3, 1, 0, 0};                 // kg/m^3
 inline constexpr Dimension per_length{-1, 0, 0, 0};              // 1/m (curvature)
+inline constexpr Dimension area{2, 0, 0, 0};                     // m^2
+inline constexpr Dimension second_moment{4, 0, 0, 0};            // m^4 (section inertia)
+inline constexpr Dimension moment{2, 1, -2, 0};                  // N·m
+inline constexpr Dimension mass_per_length{-1, 1, 0, 0};         // kg/m
 }  // namespace dim
 
 /// A parsed quantity: value in SI and its dimension.

@@ -326,10 +326,195 @@ std::vector<ElementSpec> build_schema() {
 
   // --- structure -----------------------------------------------------------
   s.push_back({"structure",
-               "Railway structure. 'rigid': the rails move exactly with the ground (the limit "
-               "with no structural modes).",
-               {choice("kind", "rigid", "rigid", "Kind of structure.")},
-               {{"contact-surface", 0, -1}}});
+               "Railway structure. 'rigid': the rails and walls move exactly with the ground (the limit with "
+               "no structural modes). 'modal': a finite-element model (a generator, a Gmsh mesh and/or "
+               "nodes and elements written here) reduced to its lowest modes and solved together with the "
+               "train; the rails follow it along its <rail-line>s (docs/model-structure.md). Structure "
+               "coordinates are the track frame: x along the track, y to the left, z up from rail top.",
+               {choice("kind", "rigid|modal", "rigid", "Kind of structure."),
+                integer("modes", "20", "Number of modes kept (with 'cutoff': at least this many are computed).", 1,
+                        5000),
+                non_negative("cutoff", dim::frequency, "0 Hz",
+                             "Keep every mode up to this frequency (0: exactly 'modes' modes)."),
+                quantity("damping", dim::none, "0.02", "Modal damping ratio ζ of every mode.", 0.0, 1.0),
+                non_negative("rayleigh-mass", dim::frequency, "0 Hz",
+                             "Rayleigh α (1/s): with α or β given, 2ζω = α + β ω² replaces 'damping'."),
+                non_negative("rayleigh-stiffness", dim::time, "0 s",
+                             "Rayleigh β (s), see rayleigh-mass."),
+                choice("mass-matrix", "consistent|lumped", "consistent", "Element mass matrices.")},
+               {{"contact-surface", 0, -1}, {"girder-bridge", 0, 1}, {"viaduct", 0, 1},   {"gmsh", 0, -1},
+                {"material", 0, -1},        {"beam-section", 0, -1}, {"shell-section", 0, -1}, {"node", 0, -1},
+                {"truss", 0, -1},           {"beam", 0, -1},         {"shell", 0, -1},     {"solid", 0, -1},
+                {"mass", 0, -1},            {"link", 0, -1},         {"nonlinear-spring", 0, -1},
+                {"support", 0, -1},         {"equal-dof", 0, -1},    {"rail-line", 0, -1}, {"monitor", 0, -1}}});
+  s.push_back({"girder-bridge",
+               "Generator: a simply supported girder of beam elements from x = start to start + span (pinned "
+               "at start, roller at the far end), its axis 'depth' below rail top, with both rail lines on it. "
+               "Defaults: VALIDATION.md C4's beam (E I = 2.87e9 Pa × 2.90 m⁴, 2303 kg/m).",
+               {positive("span", dim::length, "25 m", "Span L."),
+                integer("elements", "20", "Beam elements along the span.", 1, 10000),
+                quantity("start", dim::length, "0 m", "Track position of the first support."),
+                non_negative("depth", dim::length, "1 m", "Rail top above the girder axis."),
+                positive("youngs-modulus", dim::pressure, "2.87e9 Pa", "E."),
+                quantity("poisson-ratio", dim::none, "0.2", "ν.", 0.0, 0.5),
+                positive("mass-per-length", dim::mass_per_length, "2303 kg/m", "Mass per metre."),
+                positive("area", dim::area, "7.95 m^2", "Cross-section area A (sets the density with the mass)."),
+                positive("inertia-vertical", dim::second_moment, "2.90 m^4", "I for vertical bending."),
+                positive("inertia-lateral", dim::second_moment, "20 m^4", "I for lateral bending."),
+                positive("torsion-constant", dim::second_moment, "5 m^4", "Saint-Venant J.")},
+               {}});
+  s.push_back({"viaduct",
+               "Generator: an RC rigid-frame viaduct (columns fixed at the ground, transverse and "
+               "longitudinal beams, a deck slab of shells, side walls of shells), its first column line at x "
+               "= start, rail top 'rail-height' above the deck axis; the rail lines follow the deck's centre "
+               "line. Defaults are assumed typical values (docs/model-structure.md).",
+               {integer("blocks", "1", "Rigid-frame blocks (each on its own columns).", 1, 1000),
+                integer("spans-per-block", "3", "Spans per block.", 1, 100),
+                positive("span", dim::length, "10 m", "Column spacing along x."),
+                quantity("start", dim::length, "0 m", "Track position of the first column line."),
+                positive("column-height", dim::length, "8 m", "Ground to deck axis."),
+                positive("deck-width", dim::length, "11.6 m", "Deck width."),
+                positive("column-spacing", dim::length, "7 m", "Between the two column lines."),
+                non_negative("wall-height", dim::length, "1 m", "Side walls on the deck edges (0: none)."),
+                quantity("rail-height", dim::length, "0.6 m", "Rail top above the deck axis.", 0.0, 10.0),
+                integer("slab-elements-per-span", "4", "Shells per span along x.", 1, 100),
+                integer("slab-elements-across", "8", "Shells across the deck (even).", 2, 100),
+                integer("wall-elements-high", "1", "Shells up each wall.", 1, 100),
+                integer("column-elements", "4", "Beam elements per column.", 1, 100),
+                positive("youngs-modulus", dim::pressure, "25 GPa", "Concrete E."),
+                quantity("poisson-ratio", dim::none, "0.2", "ν.", 0.0, 0.5),
+                positive("density", dim::density, "2500 kg/m^3", "Concrete density."),
+                positive("slab-thickness", dim::length, "0.3 m", "Deck slab thickness."),
+                positive("wall-thickness", dim::length, "0.2 m", "Side wall thickness.")},
+               {}});
+  s.push_back({"gmsh",
+               "Nodes and elements from a Gmsh mesh (.msh, ASCII format 2.2 or 4.1): 2-node lines become "
+               "beams, 4-node quadrangles shells, 4-node tetrahedra and 8-node hexahedra solids; points and "
+               "other element types are skipped (triangles are an error: no triangular shell). Node ids are "
+               "the file's plus 'id-offset'; the mesh is translated by (x, y, z).",
+               {path("file", "The .msh file.", true),
+                text("material", "", "Material of all elements.", true),
+                text("beam-section", "", "Section of the line elements (required when there are any)."),
+                text("shell-section", "", "Section of the quadrangles (required when there are any)."),
+                integer("id-offset", "0", "Added to the file's node ids.", 0, 1e9),
+                quantity("x", dim::length, "0 m", "Translation."),
+                quantity("y", dim::length, "0 m", "Translation."),
+                quantity("z", dim::length, "0 m", "Translation.")},
+               {}});
+  s.push_back({"material",
+               "Linear elastic isotropic material.",
+               {text("name", "", "Name, referred to by elements.", true),
+                positive("youngs-modulus", dim::pressure, "", "E."),
+                quantity("poisson-ratio", dim::none, "0.2", "ν.", 0.0, 0.4999),
+                positive("density", dim::density, "", "ρ.")},
+               {}});
+  s.push_back({"beam-section",
+               "Beam cross-section (local x along the axis; y, z principal).",
+               {text("name", "", "Name, referred to by beams.", true),
+                positive("area", dim::area, "", "A."),
+                positive("inertia-y", dim::second_moment, "", "I_y: bending about local y (deflection along z)."),
+                positive("inertia-z", dim::second_moment, "", "I_z: bending about local z (deflection along y)."),
+                positive("torsion-constant", dim::second_moment, "", "Saint-Venant J."),
+                non_negative("shear-area-y", dim::area, "0 m^2", "κA for Timoshenko shear along y (0: rigid)."),
+                non_negative("shear-area-z", dim::area, "0 m^2", "κA for Timoshenko shear along z (0: rigid)."),
+                boolean("rotary-inertia", "false", "Include the section's rotary inertia.")},
+               {}});
+  s.push_back({"shell-section",
+               "Shell thickness.",
+               {text("name", "", "Name, referred to by shells.", true),
+                positive("thickness", dim::length, "", "h.")},
+               {}});
+  s.push_back({"node",
+               "A structure node (six DOF).",
+               {integer("id", "", "Node number.", 0, 2e9),
+                quantity("x", dim::length, "0 m", "Position."),
+                quantity("y", dim::length, "0 m", "Position."),
+                quantity("z", dim::length, "0 m", "Position.")},
+               {}});
+  s.push_back({"truss",
+               "Two-node bar (axial only).",
+               {text("nodes", "", "Two node ids.", true), text("material", "", "Material.", true),
+                positive("area", dim::area, "", "A.")},
+               {}});
+  s.push_back({"beam",
+               "Two-node 3-D beam (Euler–Bernoulli; Timoshenko with shear areas).",
+               {text("nodes", "", "Two node ids.", true), text("material", "", "Material.", true),
+                text("section", "", "Beam section.", true),
+                text("orientation", "",
+                     "A vector 'vx vy vz' in the local x–z plane (default: global z, or x for vertical members).")},
+               {}});
+  s.push_back({"shell",
+               "Four-node flat shell (MITC4 bending, bilinear membrane), nodes counter-clockwise.",
+               {text("nodes", "", "Four node ids.", true), text("material", "", "Material.", true),
+                text("section", "", "Shell section.", true)},
+               {}});
+  s.push_back({"solid",
+               "Solid: 8-node hexahedron (Gmsh/VTK order) or 4-node tetrahedron.",
+               {text("nodes", "", "Eight or four node ids.", true), text("material", "", "Material.", true)},
+               {}});
+  s.push_back({"mass",
+               "Concentrated mass at a node.",
+               {integer("node", "", "Node id.", 0, 2e9), non_negative("mass", dim::mass, "", "Mass (ux, uy, uz)."),
+                non_negative("ixx", dim::inertia, "0 kg*m^2", "Rotary inertia about x."),
+                non_negative("iyy", dim::inertia, "0 kg*m^2", "Rotary inertia about y."),
+                non_negative("izz", dim::inertia, "0 kg*m^2", "Rotary inertia about z.")},
+               {}});
+  const auto one_dof = [] {
+    return std::vector<AttributeSpec>{
+        text("nodes", "", "One node id (to the ground) or two.", true),
+        choice("dof", "ux|uy|uz|rx|ry|rz", "", "The DOF it acts on.")};
+  };
+  s.push_back({"link",
+               "Linear spring and dashpot on one DOF, node to node or node to ground.",
+               with(one_dof(),
+                    {non_negative("stiffness", dim::stiffness, "0 N/m", "k on a translation."),
+                     non_negative("damping", dim::damping, "0 N*s/m", "c on a translation."),
+                     non_negative("rotational-stiffness", dim::rotational_stiffness, "0 N*m/rad", "k on a rotation."),
+                     non_negative("rotational-damping", dim::rotational_damping, "0 N*m*s/rad", "c on a rotation.")}),
+               {}});
+  s.push_back({"nonlinear-spring",
+               "Uniaxial hysteretic spring on one DOF (e.g. an RC member): bilinear with kinematic hardening or "
+               "degrading-stiffness Takeda. Its initial stiffness is in the modal basis; the rest acts as a "
+               "pseudo-force on the modes.",
+               with(one_dof(),
+                    {choice("law", "bilinear|takeda", "bilinear", "Hysteresis law."),
+                     non_negative("stiffness", dim::stiffness, "0 N/m", "k0 on a translation."),
+                     non_negative("yield-force", dim::force, "0 N", "f_y on a translation."),
+                     non_negative("rotational-stiffness", dim::rotational_stiffness, "0 N*m/rad", "k0 on a rotation."),
+                     non_negative("yield-moment", dim::moment, "0 N*m", "M_y on a rotation."),
+                     quantity("post-yield-ratio", dim::none, "0.1", "k_post / k0.", 0.0, 0.999),
+                     quantity("unloading-exponent", dim::none, "0.4", "Takeda α (Otani).", 0.0, 2.0)}),
+               {}});
+  s.push_back({"support",
+               "Fixed DOF (to the ground): of one node, or of every node on a plane (axis = at ± 1 mm).",
+               {integer("node", "-1", "Node id (or use 'plane').", -1, 2e9),
+                choice("plane", "none|x|y|z", "none", "Fix every node whose coordinate on this axis equals 'at'."),
+                quantity("at", dim::length, "0 m", "Plane position."),
+                text("dofs", "all", "'all' or a list of ux uy uz rx ry rz.")},
+               {}});
+  s.push_back({"equal-dof",
+               "Tie DOF of a follower node to those of a leader.",
+               {integer("leader", "", "Leader node id.", 0, 2e9), integer("follower", "", "Follower node id.", 0, 2e9),
+                text("dofs", "all", "'all' or a list of ux uy uz rx ry rz.")},
+               {}});
+  s.push_back({"rail-line",
+               "Where a rail sits on the structure: a chain of node ids along the track (ascending x); the "
+               "rail point follows the chain's element shape functions plus a rigid offset (docs/model-"
+               "structure.md). Off the chain's ends the rail is on rigid ground.",
+               {text("nodes", "", "Node ids in track order.", true),
+                choice("side", "left|right|both", "both",
+                       "Which rail: 'both' puts the left rail at +offset-y and the right at −offset-y."),
+                quantity("offset-y", dim::length, "0 m",
+                         "Lateral offset of the rail from the chain (both: the train's contact half spacing "
+                         "when 0)."),
+                quantity("offset-z", dim::length, "0 m", "Rail top above the chain.")},
+               {}});
+  s.push_back({"monitor",
+               "Record the displacement and acceleration (relative to the ground) of the structure node nearest "
+               "to (x, y, z) as channels structure.<name>.*.",
+               {text("name", "", "Channel name.", true), quantity("x", dim::length, "0 m", "Position."),
+                quantity("y", dim::length, "0 m", "Position."), quantity("z", dim::length, "0 m", "Position.")},
+               {}});
   s.push_back({"contact-surface",
                "Contact surface Γ for the car body's censor points (paper §4.2): the faces of a mesh on "
                "one side of the track that face the track, between the lines L1 ('lower') and L2 "
@@ -411,9 +596,10 @@ std::vector<ElementSpec> build_schema() {
   s.push_back({"output",
                "What to record.",
                {positive("rate", dim::frequency, "1000 Hz", "Sampling rate of the time histories."),
-                text("channels", "bodies wheels ground solver",
+                text("channels", "bodies wheels ground solver structure",
                      "Channel groups: bodies (all DOF), wheels (contact quantities per wheel), "
-                     "ground (excitation), solver (iterations).")},
+                     "ground (excitation), solver (iterations), structure (modal coordinates, monitors, "
+                     "nonlinear springs, rails under the wheels; with a modal structure).")},
                {}});
   return s;
 }

@@ -4,6 +4,7 @@
 #include "bodycontact/body_contact.hpp"
 #include "contact/post_derailment.hpp"
 #include "solver/model.hpp"
+#include "structure/flexible_structure.hpp"
 #include "vehicle/build_train.hpp"
 
 namespace quakerail::solver {
@@ -60,6 +61,13 @@ excitation::AccelerationHistory history_of(const scene::Node* direction) {
 }
 
 }  // namespace
+
+int Model::mode_count() const { return structure ? structure->mode_count() : 0; }
+
+std::string Model::dof_name(int i) const {
+  if (i < train.dof_count) return train.dof_names[static_cast<size_t>(i)];
+  return "structure.q" + std::to_string(i - train.dof_count + 1);
+}
 
 Model compile(const scene::Node& scene) {
   Model m;
@@ -122,6 +130,13 @@ Model compile(const scene::Node& scene) {
 
   m.train = vehicle::build_train(scene, *m.track.wheel_rail);
   m.body_contact = bodycontact::build_body_contact(scene, m.train);
+  if (const scene::Node* st = scene.child("structure"); st && st->text("kind") == "modal")
+    m.structure = structure::build_flexible_structure(*st, m.train.half_spacing);
+  else if (st)
+    for (const char* only_modal : {"girder-bridge", "viaduct", "gmsh", "node", "rail-line", "monitor"})
+      if (const scene::Node* c = st->child(only_modal))
+        throw c->error(std::string("<") + only_modal + "> belongs to a flexible structure: expected <structure "
+                       "kind=\"modal\">, found kind=\"" + st->text("kind") + "\"");
 
   if (const scene::Node* e = scene.child("excitation")) {
     m.ground.lateral = history_of(e->child("lateral"));
@@ -144,7 +159,7 @@ Model compile(const scene::Node& scene) {
   if (1.0 / m.output.rate < m.solver.time_step * (1 - 1e-9))
     throw o.error("rate", "expected a rate no faster than one sample per time step (" +
                               std::to_string(1.0 / m.solver.time_step) + " Hz)");
-  m.output.bodies = m.output.wheels = m.output.ground = m.output.solver = false;
+  m.output.bodies = m.output.wheels = m.output.ground = m.output.solver = m.output.structure = false;
   {
     const std::string& list = o.text("channels");
     size_t start = 0;
@@ -155,8 +170,9 @@ Model compile(const scene::Node& scene) {
       else if (word == "wheels") m.output.wheels = true;
       else if (word == "ground") m.output.ground = true;
       else if (word == "solver") m.output.solver = true;
+      else if (word == "structure") m.output.structure = true;
       else if (!word.empty())
-        throw o.error("channels", "unknown channel group '" + word + "'; expected bodies, wheels, ground, solver");
+        throw o.error("channels", "unknown channel group '" + word + "'; expected bodies, wheels, ground, solver, structure");
       if (end == std::string::npos) break;
       start = end + 1;
     }

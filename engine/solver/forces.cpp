@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "contact/post_derailment.hpp"
+#include "structure/flexible_structure.hpp"
 
 namespace quakerail::solver {
 
@@ -13,11 +14,38 @@ using vehicle::kVertical;
 using vehicle::kYaw;
 
 Scratch::Scratch(const Model& model)
-    : generalised_force(Eigen::VectorXd::Zero(model.train.dof_count)),
+    : generalised_force(Eigen::VectorXd::Zero(model.dof_count())),
       history_trial(model.train.history_count, 0.0),
       wheels(model.train.wheels.size()),
       body_contact(model.body_contact ? bodycontact::BodyContactScratch(*model.body_contact)
-                                      : bodycontact::BodyContactScratch()) {}
+                                      : bodycontact::BodyContactScratch()) {
+  const auto& wheels_of_train = model.train.wheels;
+  partner_wheel.assign(wheels_of_train.size(), -1);
+  for (size_t a = 0; a < wheels_of_train.size(); ++a)
+    for (size_t b = 0; b < wheels_of_train.size(); ++b)
+      if (a != b && wheels_of_train[a].body == wheels_of_train[b].body) partner_wheel[a] = static_cast<int>(b);
+  if (const auto& s = model.structure) {
+    rails.resize(wheels_of_train.size());
+    for (RailRows& r : rails) r.value = r.slope = Eigen::MatrixXd::Zero(3, s->mode_count());
+    for (const auto& spring : s->springs) springs.emplace_back(spring.law);
+    spring_deformation.assign(s->springs.size(), 0.0);
+    spring_force.assign(s->springs.size(), 0.0);
+  }
+}
+
+void update_rail_rows(const Model& model, double time, Scratch& scratch) {
+  if (!model.structure || time == scratch.rail_rows_time) return;
+  const structure::FlexibleStructure& s = *model.structure;
+  for (size_t w = 0; w < model.train.wheels.size(); ++w) {
+    const vehicle::Wheel& wheel = model.train.wheels[w];
+    const double x = model.train.track_position(model.train.bodies[wheel.body], time);
+    RailRows& r = scratch.rails[w];
+    const structure::CarriedRail* rail = s.rail_at(wheel.side, x);
+    r.on_structure = rail != nullptr;
+    if (rail) rail->line.shape_rows(s.basis, x - rail->start, r.value, r.slope);
+  }
+  scratch.rail_rows_time = time;
+}
 
 void TrackModel::irregularity(const std::vector<Irregularity>& list, double x, double* value, double* slope) {
   double v = 0.0, s = 0.0;
@@ -40,10 +68,44 @@ void evaluate_forces(const Model& model, double time, double dt, const Eigen::Ve
   const double ag_z = model.ground.vertical(time);
   scratch.ground_lateral = ag_y;
   scratch.ground_vertical = ag_z;
-  Q = train.gravity_load - train.lateral_influence * ag_y - train.vertical_influence * ag_z;
+  const int nt = train.dof_count;
+  Q.head(nt) = train.gravity_load - train.lateral_influence * ag_y - train.vertical_influence * ag_z;
 
   // 2. Structure kinematics: a rigid structure moves with the ground, so the
-  //    rails sit at zero relative displacement (plus their irregularity).
+  //    rails sit at zero relative displacement (plus their irregularity). A
+  //    flexible one adds Φ_rail·q under each wheel, moving at Φ·q̇ + V·Φ'·q.
+  const structure::FlexibleStructure* flexible = model.structure.get();
+  if (flexible) {
+    const int m = flexible->mode_count();
+    const auto q = x.tail(m), q_rate = v.tail(m);
+    const structure::ModalBasis& basis = flexible->basis;
+    auto Qs = Q.tail(m);
+    Qs = -basis.eigenvalues.cwiseProduct(q) - basis.damping_coefficients.cwiseProduct(q_rate) -
+         basis.participation.col(1) * ag_y - basis.participation.col(2) * ag_z;
+    if (flexible->damping_coupling.size() > 0) Qs.noalias() -= flexible->damping_coupling * q_rate;
+    // Nonlinear springs: the hysteretic force replaces the linear k0·δ in the modes.
+    for (size_t i = 0; i < flexible->springs.size(); ++i) {
+      const auto& spring = flexible->springs[i];
+      const double d = spring.row.dot(q);
+      scratch.springs[i].restore(state.springs[i]);
+      const double f = scratch.springs[i].trial(d).force;
+      Qs += spring.row.transpose() * (spring.law.initial_stiffness * d - f);
+      scratch.spring_deformation[i] = d;
+      scratch.spring_force[i] = f;
+    }
+    update_rail_rows(model, time, scratch);
+    for (size_t w = 0; w < train.wheels.size(); ++w) {
+      RailRows& r = scratch.rails[w];
+      if (!r.on_structure) {
+        r.lateral = r.vertical = r.lateral_rate = r.vertical_rate = 0.0;
+        continue;
+      }
+      r.lateral = r.value.row(1).dot(q);
+      r.vertical = r.value.row(2).dot(q);
+      r.lateral_rate = r.value.row(1).dot(q_rate) + train.speed * r.slope.row(1).dot(q);
+      r.vertical_rate = r.value.row(2).dot(q_rate) + train.speed * r.slope.row(2).dot(q);
+    }
+  }
 
   // 3–5. Suspension elements.
   for (const vehicle::ForceElement& e : train.elements) {
@@ -81,15 +143,28 @@ void evaluate_forces(const Model& model, double time, double dt, const Eigen::Ve
 
     WheelResult& out = scratch.wheels[w];
     contact::WheelRailKinematics& k = out.kinematics;
+    // The rail under the wheel and the track's roll at the wheelset (flexible structure).
+    double rail_y = 0.0, rail_z = 0.0, rail_y_rate = 0.0, rail_z_rate = 0.0, track_roll = 0.0, track_roll_rate = 0.0;
+    if (flexible) {
+      const RailRows& r = scratch.rails[w];
+      rail_y = r.lateral, rail_z = r.vertical, rail_y_rate = r.lateral_rate, rail_z_rate = r.vertical_rate;
+      if (const int p = scratch.partner_wheel[w]; p >= 0) {
+        const RailRows& o = scratch.rails[static_cast<size_t>(p)];
+        track_roll = s * (r.vertical - o.vertical) / (2.0 * b0);
+        track_roll_rate = s * (r.vertical_rate - o.vertical_rate) / (2.0 * b0);
+      }
+    }
+    out.rail_lateral = rail_y;
+    out.rail_vertical = rail_z;
     // Reference point R at (0, s·b0, −r0) from the axle: u_R = u + θ × r.
     const double u_ry = x[iy] + r0 * x[iroll], u_ry_rate = v[iy] + r0 * v[iroll];
     const double u_rz = x[iz] + s * b0 * x[iroll], u_rz_rate = v[iz] + s * b0 * v[iroll];
-    k.d_y = s * (u_ry - ey);
-    k.d_y_rate = s * (u_ry_rate - V * ey_slope);
-    k.d_z = u_rz - ez - wheel.static_approach;
-    k.d_z_rate = u_rz_rate - V * ez_slope;
-    k.roll = s * x[iroll];
-    k.roll_rate = s * v[iroll];
+    k.d_y = s * (u_ry - ey - rail_y);
+    k.d_y_rate = s * (u_ry_rate - V * ey_slope - rail_y_rate);
+    k.d_z = u_rz - ez - rail_z - wheel.static_approach;
+    k.d_z_rate = u_rz_rate - V * ez_slope - rail_z_rate;
+    k.roll = s * (x[iroll] - track_roll);
+    k.roll_rate = s * (v[iroll] - track_roll_rate);
     k.yaw = x[iyaw];
     k.yaw_rate = v[iyaw];
     k.speed = V;
@@ -108,6 +183,13 @@ void evaluate_forces(const Model& model, double time, double dt, const Eigen::Ve
     Q[iz] += Fz;
     Q[iroll] += s * f.roll_moment + s * b0 * Fz + r0 * Fy;
     Q[iyaw] += f.yaw_moment - s * b0 * Fx;
+    // The opposite force loads the structure at the rail point (Φ_railᵀ F).
+    if (flexible && scratch.rails[w].on_structure) {
+      const RailRows& r = scratch.rails[w];
+      auto Qs = Q.tail(flexible->mode_count());
+      Qs -= r.value.row(1).transpose() * Fy;
+      Qs -= r.value.row(2).transpose() * Fz;
+    }
 
     out.on_track_structure = mode != WheelMode::OnRail && f.in_contact;
     out.lift = std::max(0.0, -f.vertical_approach);

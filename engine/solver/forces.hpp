@@ -3,12 +3,14 @@
 // motion, structure and vehicle kinematics, interaction force laws, and the
 // generalised forces on the DOF. Solver-independent.
 #include <Eigen/Dense>
+#include <limits>
 #include <vector>
 
 #include "bodycontact/body_contact.hpp"
 #include "contact/wheel_rail.hpp"
 #include "solver/model.hpp"
 #include "solver/state.hpp"
+#include "structure/hysteresis.hpp"
 
 namespace quakerail::solver {
 
@@ -20,6 +22,16 @@ struct WheelResult {
   double unloading_ratio = 0.0;   ///< ΔP/P = (P0 − P)/P0
   double derailment_coefficient = 0.0;  ///< Q/P (0 when unloaded)
   bool on_track_structure = false;       ///< after derailment: touching slab or rail
+  /// Rail displacement under the wheel relative to the ground (flexible structure; 0 on rigid ground), m.
+  double rail_lateral = 0.0, rail_vertical = 0.0;
+};
+
+/// Per wheel, the rows mapping the structure's modal coordinates to its rail's
+/// displacement at the wheel (3 × modes) and their derivative along the track.
+struct RailRows {
+  bool on_structure = false;
+  Eigen::MatrixXd value, slope;
+  double lateral = 0.0, vertical = 0.0, lateral_rate = 0.0, vertical_rate = 0.0;  ///< at the iterate
 };
 
 /// Preallocated buffers for one run (no allocation in the time loop).
@@ -29,8 +41,19 @@ struct Scratch {
   std::vector<WheelResult> wheels;
   bodycontact::BodyContactScratch body_contact;  ///< censor points against Γ (empty without)
   double ground_lateral = 0.0, ground_vertical = 0.0;  ///< m/s^2 at the last evaluation
+  // Flexible structure: rail rows per wheel (recomputed when the time changes),
+  // the other wheel of each wheel's wheelset, and the springs' trial states.
+  std::vector<RailRows> rails;
+  double rail_rows_time = std::numeric_limits<double>::quiet_NaN();
+  std::vector<int> partner_wheel;
+  std::vector<structure::HysteresisSpring> springs;
+  std::vector<double> spring_deformation, spring_force;
   explicit Scratch(const Model& model);
 };
+
+/// Fills scratch.rails for the wheels' track positions at `time` (a flexible
+/// structure only; recomputed only when the time changes).
+void update_rail_rows(const Model& model, double time, Scratch& scratch);
 
 /// Total generalised force Q(t, x, ẋ) on the train: gravity, suspension,
 /// wheel–rail or wheel–track contact, gyroscopic terms and the inertial

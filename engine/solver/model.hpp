@@ -16,6 +16,9 @@ class PostDerailmentContact;
 namespace quakerail::bodycontact {
 struct BodyContactModel;
 }
+namespace quakerail::structure {
+struct FlexibleStructure;
+}
 
 namespace quakerail::solver {
 
@@ -47,7 +50,7 @@ struct SolverSettings {
 
 struct OutputSettings {
   double rate = 1000.0;  ///< Hz
-  bool bodies = true, wheels = true, ground = true, solver = true;
+  bool bodies = true, wheels = true, ground = true, solver = true, structure = true;
 };
 
 struct Model {
@@ -58,8 +61,17 @@ struct Model {
   excitation::GroundMotion ground;
   /// Car body – structure contact (censor points against Γ); null without contact surfaces.
   std::shared_ptr<const bodycontact::BodyContactModel> body_contact;
+  /// Flexible structure (modal); null for a rigid one. Its modal coordinates
+  /// follow the train's DOF in the state vectors.
+  std::shared_ptr<const structure::FlexibleStructure> structure;
   SolverSettings solver;
   OutputSettings output;
+
+  int mode_count() const;
+  /// Unknowns of the solver: the train's DOF, then the structure's modes.
+  int dof_count() const { return train.dof_count + mode_count(); }
+  /// Name of unknown i (a train DOF or "structure.q<k>").
+  std::string dof_name(int i) const;
 };
 
 /// Compile phase: validates what the schema cannot (cross-references, physical

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "structure/flexible_structure.hpp"
+
 namespace quakerail::solver {
 namespace {
 
@@ -36,25 +38,99 @@ Eigen::MatrixXd reference_stiffness_with_contact(const Model& m) {
   return k;
 }
 
+/// The integrator's matrices over all unknowns: the train's (with the wheels'
+/// contact stiffness) and, for a flexible structure, unit modal masses with
+/// ω² and 2ζω on the diagonal (the modes' own linear part, exact in Q).
+struct SystemMatrices {
+  Eigen::VectorXd mass;
+  Eigen::MatrixXd damping, stiffness;
+};
+SystemMatrices system_matrices(const Model& m) {
+  const int nt = m.train.dof_count, n = m.dof_count();
+  SystemMatrices s{Eigen::VectorXd::Ones(n), Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n)};
+  s.mass.head(nt) = m.train.mass;
+  s.damping.topLeftCorner(nt, nt) = m.train.reference_damping;
+  s.stiffness.topLeftCorner(nt, nt) = reference_stiffness_with_contact(m);
+  if (m.structure) {
+    const auto& basis = m.structure->basis;
+    s.stiffness.diagonal().tail(n - nt) = basis.eigenvalues;
+    s.damping.diagonal().tail(n - nt) = basis.damping_coefficients;
+  }
+  return s;
+}
+
 }  // namespace
 
 Simulation::Simulation(const Model& model)
     : model_(model),
       scratch_(model),
-      integrator_(model.train.mass, model.train.reference_damping, reference_stiffness_with_contact(model),
-                  newmark_settings(model.solver)) {
-  const int n = model.train.dof_count;
+      integrator_([&] {
+        SystemMatrices s = system_matrices(model);
+        return NewmarkIntegrator(std::move(s.mass), std::move(s.damping), std::move(s.stiffness),
+                                 newmark_settings(model.solver));
+      }()) {
+  const int n = model.dof_count();
   state_.position = Eigen::VectorXd::Zero(n);
   state_.velocity = Eigen::VectorXd::Zero(n);
   state_.acceleration = Eigen::VectorXd::Zero(n);
   state_.element_history.assign(model.train.history_count, 0.0);
   state_.wheels.assign(model.train.wheels.size(), WheelState{});
+  if (model.structure) {
+    state_.springs.assign(model.structure->springs.size(), structure::HysteresisState{});
+    settle_on_structure();
+  }
   steps_per_sample_ = std::max(1L, std::lround(1.0 / (model.output.rate * model.solver.time_step)));
   const double sample_period = steps_per_sample_ * model.solver.time_step;
   const size_t rows = static_cast<size_t>(std::floor(model.solver.duration / sample_period + 1e-9)) + 2;
   history_ = output::TimeHistory(make_channels(), rows);
   events_.reserve(4096);
   if (model.body_contact) body_contact_monitor_ = bodycontact::ContactMonitor(model.body_contact->points.size());
+}
+
+void Simulation::settle_on_structure() {
+  // The static deflection of the modes under the wheels' static loads, q0 =
+  // Ω⁻² Φ_railᵀ (−P0 e_z), and the train lowered with it: each wheelset by its
+  // rails' mean deflection and roll, each bogie by its wheelsets' mean, each car
+  // body by its bogies' (the suspension keeps its static deformation; pitch from
+  // unequal deflections under one body is left to settle).
+  const auto& train = model_.train;
+  const int m = model_.mode_count();
+  update_rail_rows(model_, state_.time, scratch_);
+  Eigen::VectorXd load = Eigen::VectorXd::Zero(m);
+  for (size_t w = 0; w < train.wheels.size(); ++w)
+    if (scratch_.rails[w].on_structure) load -= scratch_.rails[w].value.row(2).transpose() * train.wheels[w].static_load;
+  const auto& lambda = model_.structure->basis.eigenvalues;
+  auto q = state_.position.tail(m);
+  for (int i = 0; i < m; ++i) q[i] = load[i] / lambda[i];
+  std::vector<std::array<double, 3>> shift(train.bodies.size(), {0.0, 0.0, 0.0});  // y, z, roll
+  for (size_t w = 0; w < train.wheels.size(); ++w) {
+    const RailRows& r = scratch_.rails[w];
+    const int side = train.wheels[w].side, b = train.wheels[w].body;
+    const double y = r.on_structure ? r.value.row(1).dot(q) : 0.0, z = r.on_structure ? r.value.row(2).dot(q) : 0.0;
+    shift[b][0] += 0.5 * y;
+    shift[b][1] += 0.5 * z;
+    shift[b][2] += side * z / (2.0 * train.half_spacing);
+  }
+  for (const vehicle::BodyKind kind : {vehicle::BodyKind::Bogie, vehicle::BodyKind::CarBody})
+    for (size_t b = 0; b < train.bodies.size(); ++b) {
+      const vehicle::Body& body = train.bodies[b];
+      if (body.kind != kind) continue;
+      const vehicle::BodyKind below = kind == vehicle::BodyKind::Bogie ? vehicle::BodyKind::Wheelset : vehicle::BodyKind::Bogie;
+      const int per = 2;  // wheelsets per bogie, bogies per car body
+      for (size_t c = 0; c < train.bodies.size(); ++c) {
+        const vehicle::Body& lower = train.bodies[c];
+        const bool under = lower.kind == below && lower.car == body.car &&
+                           (kind == vehicle::BodyKind::CarBody || lower.index_in_car / per == body.index_in_car);
+        if (!under) continue;
+        for (int k = 0; k < 3; ++k) shift[b][k] += shift[c][k] / per;
+      }
+    }
+  for (size_t b = 0; b < train.bodies.size(); ++b) {
+    const vehicle::Body& body = train.bodies[b];
+    const int slots[3] = {vehicle::kLateral, vehicle::kVertical, vehicle::kRoll};
+    for (int k = 0; k < 3; ++k)
+      if (body.dof[slots[k]] >= 0) state_.position[body.dof[slots[k]]] += shift[b][k];
+  }
 }
 
 std::vector<output::Channel> Simulation::make_channels() const {
@@ -79,6 +155,22 @@ std::vector<output::Channel> Simulation::make_channels() const {
       c.push_back({w.name + ".state", "code"});
     }
   if (model_.output.solver) c.push_back({"solver.iterations", "1"});
+  if (model_.structure && model_.output.structure) {
+    const auto& st = *model_.structure;
+    for (int k = 0; k < st.mode_count(); ++k) c.push_back({"structure.q" + std::to_string(k + 1), "kg^0.5*m"});
+    for (const auto& mon : st.monitors)
+      for (const char* q : {".uy", ".uz"}) c.push_back({"structure." + mon.name + q, "m"});
+    for (const auto& mon : st.monitors)
+      for (const char* q : {".ay", ".az"}) c.push_back({"structure." + mon.name + q, "m/s^2"});
+    for (const auto& sp : st.springs) {
+      c.push_back({"structure." + sp.name + ".deformation", "m"});
+      c.push_back({"structure." + sp.name + ".force", "N"});
+    }
+    for (const auto& w : train.wheels) {
+      c.push_back({w.name + ".rail-y", "m"});
+      c.push_back({w.name + ".rail-z", "m"});
+    }
+  }
   // Car body – structure contact: δ_C, F_C and the surface in contact per censor point.
   if (model_.body_contact) {
     for (const auto& p : model_.body_contact->points) {
@@ -122,6 +214,30 @@ void Simulation::record() {
                  : ws.lifted ? 2 : ws.flange_contact ? 1 : 0;
     }
   if (model_.output.solver) row[i++] = last_iterations_;
+  if (model_.structure && model_.output.structure) {
+    const auto& st = *model_.structure;
+    const int nt = model_.train.dof_count, m = st.mode_count();
+    for (int k = 0; k < m; ++k) row[i++] = state_.position[nt + k];
+    const auto q = state_.position.tail(m), qa = state_.acceleration.tail(m);
+    for (const auto& mon : st.monitors) {
+      const auto phi = st.basis.node_shapes(mon.node_index);
+      row[i++] = phi.row(1).dot(q);
+      row[i++] = phi.row(2).dot(q);
+    }
+    for (const auto& mon : st.monitors) {
+      const auto phi = st.basis.node_shapes(mon.node_index);
+      row[i++] = phi.row(1).dot(qa);
+      row[i++] = phi.row(2).dot(qa);
+    }
+    for (size_t k = 0; k < st.springs.size(); ++k) {
+      row[i++] = scratch_.spring_deformation[k];
+      row[i++] = scratch_.spring_force[k];
+    }
+    for (const WheelResult& r : scratch_.wheels) {
+      row[i++] = r.rail_lateral;
+      row[i++] = r.rail_vertical;
+    }
+  }
   if (model_.body_contact) {
     // contact-state: 0 free, k = in contact with the k-th contact surface (1-based)
     for (const auto& r : scratch_.body_contact.points) {
@@ -218,7 +334,7 @@ void Simulation::set_initial_state(const Eigen::VectorXd& position, const Eigen:
   if (state_.steps != 0)
     throw PhaseError("Simulation::set_initial_state: called after the run has started (at t = " +
                      std::to_string(state_.time) + " s); set the initial state before the first run()");
-  const long n = model_.train.dof_count;
+  const long n = model_.dof_count();
   if (position.size() != n || velocity.size() != n)
     throw std::invalid_argument("Simulation::set_initial_state: expected " + std::to_string(n) +
                                 " positions and velocities, found " + std::to_string(position.size()) + " and " +
@@ -239,7 +355,13 @@ RunResult Simulation::run(const std::function<void(double)>& progress, double un
     evaluate_forces(model_, t, dt, x, v, state_, scratch_);
     q = scratch_.generalised_force;
   };
-  auto commit = [this]() { state_.element_history = scratch_.history_trial; };
+  auto commit = [this]() {
+    state_.element_history = scratch_.history_trial;
+    for (size_t k = 0; k < scratch_.springs.size(); ++k) {
+      scratch_.springs[k].commit();
+      state_.springs[k] = scratch_.springs[k].committed_state();
+    }
+  };
   if (state_.steps == 0) {
     integrator_.initial_acceleration(state_.time, state_.position, state_.velocity, state_.acceleration, force);
     update_events();
@@ -260,10 +382,10 @@ RunResult Simulation::run(const std::function<void(double)>& progress, double un
       result.status = RunStatus::Failed;
       result.failure_time = state_.time;
       // Name the body whose motion went wrong first.
-      std::string place = report.worst_dof >= 0 ? model_.train.dof_names[report.worst_dof] : "the train";
-      for (int d = 0; d < model_.train.dof_count; ++d)
+      std::string place = report.worst_dof >= 0 ? model_.dof_name(report.worst_dof) : "the train";
+      for (int d = 0; d < model_.dof_count(); ++d)
         if (!std::isfinite(state_.position[d]) || !std::isfinite(state_.velocity[d])) {
-          place = model_.train.dof_names[d];
+          place = model_.dof_name(d);
           break;
         }
       const bool non_finite = !report.finite || !state_.position.allFinite() || !state_.velocity.allFinite();

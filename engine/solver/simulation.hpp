@@ -51,7 +51,8 @@ class Simulation {
   /// Sets the generalised positions (m, rad) and velocities (m/s, rad/s) at the
   /// start, relative to the ground and measured from the nominal static
   /// position (one entry per DOF, in the order of model().train.dof_names), e.g.
-  /// to start a wheelset off-centre. Only before the first step; throws
+  /// to start a wheelset off-centre; a flexible structure's modal coordinates
+  /// follow (Model::dof_count() entries). Only before the first step; throws
   /// PhaseError after run() has taken one, std::invalid_argument on a size
   /// mismatch or a non-finite value.
   void set_initial_state(const Eigen::VectorXd& position, const Eigen::VectorXd& velocity);
@@ -73,6 +74,7 @@ class Simulation {
   std::vector<Peak> peaks(const std::vector<std::string>& channel_suffixes) const;
 
  private:
+  void settle_on_structure();
   void update_events();
   void update_body_contact_events();
   void record();

@@ -3,6 +3,8 @@
 #include <Eigen/Dense>
 #include <vector>
 
+#include "structure/hysteresis.hpp"
+
 namespace quakerail::solver {
 
 /// How a wheel is supported (the derailment state machine, MODEL.md §4).
@@ -19,11 +21,14 @@ struct WheelState {
 
 struct State {
   double time = 0.0;
-  Eigen::VectorXd position;      ///< x (m, rad), relative to the ground, from the static position
+  /// x (m, rad), relative to the ground, from the static position: the train's
+  /// DOF, then the modal coordinates of a flexible structure (kg^½·m).
+  Eigen::VectorXd position;
   Eigen::VectorXd velocity;      ///< ẋ
   Eigen::VectorXd acceleration;  ///< ẍ
   std::vector<double> element_history;  ///< internal states of force laws (Maxwell strokes)
   std::vector<WheelState> wheels;
+  std::vector<structure::HysteresisState> springs;  ///< committed states of the structure's nonlinear springs
   long steps = 0;
   long iterations = 0;
   long subdivided_steps = 0;

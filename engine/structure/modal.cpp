@@ -156,47 +156,62 @@ void apply_modal_damping(ModalBasis& basis, const ModalDamping& damping) {
 
 // ---------------------------------------------------------------- rail line
 
-RailLine::RailLine(const StructureModel& model, const std::vector<int>& node_ids, const Eigen::Vector3d& offset)
+RailLine::RailLine(const StructureModel& model, const std::vector<int>& node_ids, const Eigen::Vector3d& offset,
+                   const SourceLocation& where_given)
     : offset_(offset) {
-  if (node_ids.size() < 2) throw InputError(model.where, "a rail line needs at least two nodes");
+  const SourceLocation& where = where_given.file.empty() ? model.where : where_given;
+  if (node_ids.size() < 2) throw InputError(where, "a rail line needs at least two nodes");
   cumulative_length_.push_back(0.0);
   for (std::size_t i = 0; i < node_ids.size(); ++i) {
-    node_indices_.push_back(model.node_index(node_ids[i], model.where));
+    node_indices_.push_back(model.node_index(node_ids[i], where));
     if (i == 0) continue;
     const int a = node_ids[i - 1], b = node_ids[i];
     const BeamElement* beam = nullptr;
     for (const auto& e : model.beams)
       if ((e.nodes[0] == a && e.nodes[1] == b) || (e.nodes[0] == b && e.nodes[1] == a)) beam = &e;
-    if (!beam)
-      throw InputError(model.where, "rail line: nodes " + std::to_string(a) + " and " + std::to_string(b) +
-                                        " are not joined by a beam element");
     const Eigen::Vector3d pa = model.nodes[static_cast<std::size_t>(node_indices_[i - 1])].position;
     const Eigen::Vector3d pb = model.nodes[static_cast<std::size_t>(node_indices_.back())].position;
-    frames_.push_back(beam_frame(pa, pb, beam->orientation));
+    if ((pb - pa).norm() <= 0.0)
+      throw InputError(where, "rail line: nodes " + std::to_string(a) + " and " + std::to_string(b) +
+                                  " are at the same place; expected distinct consecutive nodes");
+    frames_.push_back(beam_frame(pa, pb, beam ? beam->orientation : std::nullopt));
+    beam_segment_.push_back(beam != nullptr);
     cumulative_length_.push_back(cumulative_length_.back() + (pb - pa).norm());
   }
 }
 
-Eigen::MatrixXd RailLine::shape_row(const ModalBasis& basis, double s) const {
+void RailLine::shape_rows(const ModalBasis& basis, double s, Eigen::Ref<Eigen::MatrixXd> value,
+                          Eigen::Ref<Eigen::MatrixXd> slope) const {
   s = std::clamp(s, 0.0, length());
   std::size_t segment = static_cast<std::size_t>(
       std::upper_bound(cumulative_length_.begin(), cumulative_length_.end(), s) - cumulative_length_.begin());
   segment = std::clamp<std::size_t>(segment, 1, frames_.size()) - 1;
   const double l = cumulative_length_[segment + 1] - cumulative_length_[segment];
   const double xi = (s - cumulative_length_[segment]) / l;
-  // Hermite cubics and their x-derivatives (×L for the rotation terms).
-  const double h1 = 1 - 3 * xi * xi + 2 * xi * xi * xi, h2 = (xi - 2 * xi * xi + xi * xi * xi) * l;
-  const double h3 = 3 * xi * xi - 2 * xi * xi * xi, h4 = (-xi * xi + xi * xi * xi) * l;
-  const double d1 = (-6 * xi + 6 * xi * xi) / l, d2 = 1 - 4 * xi + 3 * xi * xi;
-  const double d3 = (6 * xi - 6 * xi * xi) / l, d4 = -2 * xi + 3 * xi * xi;
-  // Local [u v w θx θy θz] at the point from local node DOFs (12).
-  Eigen::Matrix<double, 6, 12> n = Eigen::Matrix<double, 6, 12>::Zero();
-  n(0, 0) = 1 - xi, n(0, 6) = xi;
-  n(1, 1) = h1, n(1, 5) = h2, n(1, 7) = h3, n(1, 11) = h4;     // v with θz = v'
-  n(2, 2) = h1, n(2, 4) = -h2, n(2, 8) = h3, n(2, 10) = -h4;   // w with θy = −w'
-  n(3, 3) = 1 - xi, n(3, 9) = xi;
-  n(4, 2) = -d1, n(4, 4) = d2, n(4, 8) = -d3, n(4, 10) = d4;   // θy = −w'
-  n(5, 1) = d1, n(5, 5) = d2, n(5, 7) = d3, n(5, 11) = d4;     // θz = v'
+  // Local [u v w θx θy θz] at the point from the local node DOFs (12), and d/ds.
+  Eigen::Matrix<double, 6, 12> n = Eigen::Matrix<double, 6, 12>::Zero(), dn = n;
+  for (int d = 0; d < 6; ++d) {  // linear part (all DOF of a non-beam segment)
+    n(d, d) = 1 - xi, n(d, 6 + d) = xi;
+    dn(d, d) = -1 / l, dn(d, 6 + d) = 1 / l;
+  }
+  if (beam_segment_[segment]) {
+    // Hermite cubics, their first and second x-derivatives (rotations θz = v', θy = −w').
+    const double h1 = 1 - 3 * xi * xi + 2 * xi * xi * xi, h2 = (xi - 2 * xi * xi + xi * xi * xi) * l;
+    const double h3 = 3 * xi * xi - 2 * xi * xi * xi, h4 = (-xi * xi + xi * xi * xi) * l;
+    const double d1 = (-6 * xi + 6 * xi * xi) / l, d2 = 1 - 4 * xi + 3 * xi * xi;
+    const double d3 = (6 * xi - 6 * xi * xi) / l, d4 = -2 * xi + 3 * xi * xi;
+    const double e1 = (-6 + 12 * xi) / (l * l), e2 = (-4 + 6 * xi) / l;
+    const double e3 = (6 - 12 * xi) / (l * l), e4 = (-2 + 6 * xi) / l;
+    for (int r : {1, 2, 4, 5}) n.row(r).setZero(), dn.row(r).setZero();
+    n(1, 1) = h1, n(1, 5) = h2, n(1, 7) = h3, n(1, 11) = h4;
+    n(2, 2) = h1, n(2, 4) = -h2, n(2, 8) = h3, n(2, 10) = -h4;
+    n(4, 2) = -d1, n(4, 4) = d2, n(4, 8) = -d3, n(4, 10) = d4;
+    n(5, 1) = d1, n(5, 5) = d2, n(5, 7) = d3, n(5, 11) = d4;
+    dn(1, 1) = d1, dn(1, 5) = d2, dn(1, 7) = d3, dn(1, 11) = d4;
+    dn(2, 2) = d1, dn(2, 4) = -d2, dn(2, 8) = d3, dn(2, 10) = -d4;
+    dn(4, 2) = -e1, dn(4, 4) = e2, dn(4, 8) = -e3, dn(4, 10) = e4;
+    dn(5, 1) = e1, dn(5, 5) = e2, dn(5, 7) = e3, dn(5, 11) = e4;
+  }
   const Eigen::Matrix3d& r = frames_[segment];
   Eigen::Matrix<double, 12, 12> to_local = Eigen::Matrix<double, 12, 12>::Zero();
   for (int b = 0; b < 4; ++b) to_local.block<3, 3>(3 * b, 3 * b) = r.transpose();
@@ -204,10 +219,21 @@ Eigen::MatrixXd RailLine::shape_row(const ModalBasis& basis, double s) const {
   Eigen::Matrix3d skew_offset;
   skew_offset << 0, -offset_.z(), offset_.y(), offset_.z(), 0, -offset_.x(), -offset_.y(), offset_.x(), 0;
   rail << r, -skew_offset * r;
-  Eigen::MatrixXd nodal(12, basis.mode_count());
-  nodal.topRows(6) = basis.node_shapes(node_indices_[segment]);
-  nodal.bottomRows(6) = basis.node_shapes(node_indices_[segment + 1]);
-  return rail * n * to_local * nodal;
+  const Eigen::Matrix<double, 3, 12> a = rail * n * to_local, da = rail * dn * to_local;
+  const Eigen::Index first = static_cast<Eigen::Index>(node_indices_[segment]) * kDofsPerNode;
+  const Eigen::Index second = static_cast<Eigen::Index>(node_indices_[segment + 1]) * kDofsPerNode;
+  for (Eigen::Index k = 0; k < basis.shapes.cols(); ++k) {
+    const auto phi_a = basis.shapes.block<6, 1>(first, k);
+    const auto phi_b = basis.shapes.block<6, 1>(second, k);
+    value.col(k).noalias() = a.leftCols<6>() * phi_a + a.rightCols<6>() * phi_b;
+    slope.col(k).noalias() = da.leftCols<6>() * phi_a + da.rightCols<6>() * phi_b;
+  }
+}
+
+Eigen::MatrixXd RailLine::shape_row(const ModalBasis& basis, double s) const {
+  Eigen::MatrixXd value(3, basis.mode_count()), slope(3, basis.mode_count());
+  shape_rows(basis, s, value, slope);
+  return value;
 }
 
 Eigen::Vector3d RailLine::displacement(const ModalBasis& basis, double s, const Eigen::Ref<const Eigen::VectorXd>& q) const {

@@ -83,15 +83,18 @@ ModalBasis modal_analysis(const AssembledSystem& system, const ModalAnalysisOpti
 /// Sets damping_ratios and damping_coefficients of a basis (also callable later).
 void apply_modal_damping(ModalBasis& basis, const ModalDamping& damping);
 
-/// A rail line carried by a chain of beam elements: the rail point at distance s
-/// along the chain follows the beam axis with the element's shape functions
-/// (Hermite cubic for the transverse displacements, linear for axial and torsion)
-/// plus the rigid offset r from the beam axis to the rail (u_rail = u + θ × r).
+/// A rail line carried by a chain of nodes of the structure: the rail point at
+/// distance s along the chain follows the structure with the shape functions of
+/// the element joining each pair of nodes — for a beam element Hermite cubics for
+/// the transverse displacements and linear for axial and torsion; along any other
+/// element's edge (shell, solid, or nodes tied only through the mesh) linear in all
+/// six DOF — plus the rigid offset r from the chain to the rail (u_rail = u + θ × r).
 class RailLine {
  public:
-  /// `node_ids`: consecutive nodes of the chain (each neighbouring pair must be a
-  /// beam element of the model); `offset`: from the beam axis to the rail in S, m.
-  RailLine(const StructureModel& model, const std::vector<int>& node_ids, const Eigen::Vector3d& offset);
+  /// `node_ids`: consecutive nodes of the chain; `offset`: from the chain to the
+  /// rail in S, m. Throws InputError at `where` (or the model's location).
+  RailLine(const StructureModel& model, const std::vector<int>& node_ids, const Eigen::Vector3d& offset,
+           const SourceLocation& where = {});
 
   double length() const { return cumulative_length_.back(); }
   /// Rail displacement (frame S, relative to G) at arc length s along the chain, m.
@@ -100,11 +103,17 @@ class RailLine {
   /// The 3 × modes matrix mapping q to that displacement (for forces: Fᵀ back to
   /// the modes is its transpose times F).
   Eigen::MatrixXd shape_row(const ModalBasis& basis, double s) const;
+  /// The same rows and their derivative d/ds into preallocated 3 × modes
+  /// matrices, without allocating (for the time loop; the rail seen by a wheel
+  /// moving at speed V changes at the rate rows·q̇ + V·slope·q).
+  void shape_rows(const ModalBasis& basis, double s, Eigen::Ref<Eigen::MatrixXd> value,
+                  Eigen::Ref<Eigen::MatrixXd> slope) const;
 
  private:
   std::vector<int> node_indices_;
   std::vector<double> cumulative_length_;
   std::vector<Eigen::Matrix3d> frames_;  ///< R_SL per segment
+  std::vector<bool> beam_segment_;       ///< Hermite (beam) or linear interpolation
   Eigen::Vector3d offset_;
 };
 

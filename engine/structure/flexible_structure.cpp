@@ -1,0 +1,309 @@
+#include "structure/flexible_structure.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "structure/generators.hpp"
+#include "structure/gmsh.hpp"
+
+namespace quakerail::structure {
+namespace {
+
+struct RailSpec {
+  std::vector<int> nodes;
+  int side = 0;  ///< +1, −1, or 0 for both
+  double offset_y = 0.0, offset_z = 0.0;
+  SourceLocation where;
+};
+
+struct ParsedStructure {
+  StructureModel model;
+  std::vector<RailSpec> rails;
+};
+
+std::vector<int> node_list(const scene::Node& n, const char* attribute, std::size_t min_count, std::size_t max_count) {
+  std::istringstream s(n.text(attribute));
+  std::vector<int> ids;
+  std::string word;
+  while (s >> word) {
+    char* end = nullptr;
+    const long v = std::strtol(word.c_str(), &end, 10);
+    if (*end != '\0' || v < 0 || v > std::numeric_limits<int>::max())
+      throw n.error(attribute, "expected node ids (non-negative integers), found '" + word + "'");
+    ids.push_back(static_cast<int>(v));
+  }
+  if (ids.size() < min_count || ids.size() > max_count)
+    throw n.error(attribute, "expected " +
+                                 (min_count == max_count ? std::to_string(min_count)
+                                                         : std::to_string(min_count) + " to " + std::to_string(max_count)) +
+                                 " node ids, found " + std::to_string(ids.size()));
+  return ids;
+}
+
+Dof parse_dof(const std::string& word, const scene::Node& n, const char* attribute) {
+  for (int d = 0; d < kDofsPerNode; ++d)
+    if (word == dof_name(static_cast<Dof>(d))) return static_cast<Dof>(d);
+  throw n.error(attribute, "expected one of ux uy uz rx ry rz, found '" + word + "'");
+}
+
+std::array<bool, kDofsPerNode> dof_set(const scene::Node& n, const char* attribute) {
+  std::array<bool, kDofsPerNode> set{};
+  const std::string& text = n.text(attribute);
+  if (text == "all") return {true, true, true, true, true, true};
+  std::istringstream s(text);
+  std::string word;
+  bool any = false;
+  while (s >> word) set[static_cast<int>(parse_dof(word, n, attribute))] = any = true;
+  if (!any) throw n.error(attribute, "expected 'all' or a list of ux uy uz rx ry rz, found nothing");
+  return set;
+}
+
+Eigen::Vector3d vector_of(const scene::Node& n, const char* attribute) {
+  std::istringstream s(n.text(attribute));
+  Eigen::Vector3d v;
+  if (!(s >> v.x() >> v.y() >> v.z()) || !(s >> std::ws).eof() || !v.allFinite() || v.norm() == 0.0)
+    throw n.error(attribute, "expected three numbers 'vx vy vz' (not all zero), found '" + n.text(attribute) + "'");
+  return v;
+}
+
+bool is_rotation(Dof d) { return static_cast<int>(d) >= 3; }
+
+/// A one- or two-node DOF element's node ids, DOF and the attribute value that fits the DOF.
+void one_dof_element(const scene::Node& n, int* first, std::optional<int>* second, Dof* dof) {
+  const auto ids = node_list(n, "nodes", 1, 2);
+  *first = ids[0];
+  if (ids.size() == 2) *second = ids[1];
+  *dof = parse_dof(n.text("dof"), n, "dof");
+}
+double dof_value(const scene::Node& n, Dof dof, const char* translational, const char* rotational) {
+  const char* wrong = is_rotation(dof) ? translational : rotational;
+  if (n.given(wrong))
+    throw n.error(wrong, std::string("'") + wrong + "' is for a " + (is_rotation(dof) ? "translation" : "rotation") +
+                             ": expected '" + (is_rotation(dof) ? rotational : translational) + "' for dof " +
+                             dof_name(dof));
+  return n.number(is_rotation(dof) ? rotational : translational);
+}
+
+void translate(StructureModel& m, const Eigen::Vector3d& by, std::size_t from_node = 0) {
+  for (std::size_t i = from_node; i < m.nodes.size(); ++i) m.nodes[i].position += by;
+}
+
+ParsedStructure parse(const scene::Node& s, double b) {
+  ParsedStructure out;
+  StructureModel& m = out.model;
+  const int generators = (s.child("girder-bridge") ? 1 : 0) + (s.child("viaduct") ? 1 : 0);
+  if (generators > 1) throw s.error("expected at most one generator (<girder-bridge> or <viaduct>), found two");
+  if (const scene::Node* g = s.child("girder-bridge")) {
+    GirderBridgeParameters p;
+    p.span = g->number("span");
+    p.elements = g->integer("elements");
+    p.material = {"girder", g->number("youngs-modulus"), g->number("poisson-ratio"),
+                  g->number("mass-per-length") / g->number("area"), g->where()};
+    p.section = {"girder", g->number("area"), g->number("inertia-vertical"), g->number("inertia-lateral"),
+                 g->number("torsion-constant"), 0.0, 0.0, false, g->where()};
+    p.deck_height = -g->number("depth");
+    m = make_girder_bridge(p, g->where());
+    translate(m, {g->number("start"), 0.0, 0.0});
+    RailSpec r{{}, 0, b, g->number("depth"), g->where()};
+    for (int i = 1; i <= p.elements + 1; ++i) r.nodes.push_back(i);
+    out.rails.push_back(r);
+  }
+  if (const scene::Node* g = s.child("viaduct")) {
+    ViaductParameters p;
+    p.blocks = g->integer("blocks");
+    p.spans_per_block = g->integer("spans-per-block");
+    p.span = g->number("span");
+    p.column_height = g->number("column-height");
+    p.deck_width = g->number("deck-width");
+    p.column_spacing = g->number("column-spacing");
+    p.wall_height = g->number("wall-height");
+    p.slab_elements_per_span = g->integer("slab-elements-per-span");
+    p.slab_elements_across = g->integer("slab-elements-across");
+    p.wall_elements_high = g->integer("wall-elements-high");
+    p.column_elements = g->integer("column-elements");
+    p.concrete = {"concrete", g->number("youngs-modulus"), g->number("poisson-ratio"), g->number("density"), g->where()};
+    p.slab_thickness = g->number("slab-thickness");
+    p.wall_thickness = g->number("wall-thickness");
+    if (p.slab_elements_across % 2 != 0)
+      throw g->error("slab-elements-across", "expected an even number (a grid line on the deck's centre line)");
+    if (p.column_spacing >= p.deck_width)
+      throw g->error("column-spacing", "expected a column spacing smaller than the deck width");
+    std::vector<int> centre;
+    m = make_viaduct(p, g->where(), &centre);
+    translate(m, {g->number("start"), 0.0, -p.column_height - g->number("rail-height")});
+    out.rails.push_back({centre, 0, b, g->number("rail-height"), g->where()});
+  }
+  m.where = s.where();
+  m.mass_kind = s.text("mass-matrix") == "lumped" ? MassMatrixKind::lumped : MassMatrixKind::consistent;
+
+  for (const scene::Node* n : s.children("material"))
+    m.add_material({n->text("name"), n->number("youngs-modulus"), n->number("poisson-ratio"), n->number("density"),
+                    n->where()});
+  for (const scene::Node* n : s.children("beam-section"))
+    m.add_beam_section({n->text("name"), n->number("area"), n->number("inertia-y"), n->number("inertia-z"),
+                        n->number("torsion-constant"), n->number("shear-area-y"), n->number("shear-area-z"),
+                        n->boolean("rotary-inertia"), n->where()});
+  for (const scene::Node* n : s.children("shell-section"))
+    m.add_shell_section({n->text("name"), n->number("thickness"), n->where()});
+  for (const scene::Node* n : s.children("gmsh")) {
+    GmshOptions o;
+    o.material = n->text("material");
+    o.beam_section = n->text("beam-section");
+    o.shell_section = n->text("shell-section");
+    o.id_offset = n->integer("id-offset");
+    o.translation = {n->number("x"), n->number("y"), n->number("z")};
+    o.where = n->where();
+    read_gmsh(n->path("file"), o, m);
+  }
+  for (const scene::Node* n : s.children("node"))
+    m.add_node(n->integer("id"), {n->number("x"), n->number("y"), n->number("z")}, n->where());
+  for (const scene::Node* n : s.children("truss")) {
+    const auto ids = node_list(*n, "nodes", 2, 2);
+    m.add_truss({{ids[0], ids[1]}, n->text("material"), n->number("area"), n->where()});
+  }
+  for (const scene::Node* n : s.children("beam")) {
+    const auto ids = node_list(*n, "nodes", 2, 2);
+    std::optional<Eigen::Vector3d> orientation;
+    if (n->given("orientation")) orientation = vector_of(*n, "orientation");
+    m.add_beam({{ids[0], ids[1]}, n->text("material"), n->text("section"), orientation, n->where()});
+  }
+  for (const scene::Node* n : s.children("shell")) {
+    const auto ids = node_list(*n, "nodes", 4, 4);
+    m.add_shell({{ids[0], ids[1], ids[2], ids[3]}, n->text("material"), n->text("section"), n->where()});
+  }
+  for (const scene::Node* n : s.children("solid")) {
+    const auto ids = node_list(*n, "nodes", 4, 8);
+    if (ids.size() != 4 && ids.size() != 8)
+      throw n->error("nodes", "expected 8 (hexahedron) or 4 (tetrahedron) node ids, found " + std::to_string(ids.size()));
+    m.add_solid({ids.size() == 8 ? SolidShape::hex8 : SolidShape::tet4, ids, n->text("material"), n->where()});
+  }
+  for (const scene::Node* n : s.children("mass"))
+    m.add_mass({n->integer("node"), n->number("mass"), {n->number("ixx"), n->number("iyy"), n->number("izz")}, n->where()});
+  for (const scene::Node* n : s.children("link")) {
+    LinearLink l;
+    one_dof_element(*n, &l.first_node, &l.second_node, &l.dof);
+    l.stiffness = dof_value(*n, l.dof, "stiffness", "rotational-stiffness");
+    l.damping = dof_value(*n, l.dof, "damping", "rotational-damping");
+    l.where = n->where();
+    m.add_link(l);
+  }
+  for (const scene::Node* n : s.children("nonlinear-spring")) {
+    NonlinearSpring sp;
+    one_dof_element(*n, &sp.first_node, &sp.second_node, &sp.dof);
+    sp.law.kind = n->text("law") == "takeda" ? HysteresisKind::takeda : HysteresisKind::bilinear;
+    sp.law.initial_stiffness = dof_value(*n, sp.dof, "stiffness", "rotational-stiffness");
+    sp.law.yield_force = dof_value(*n, sp.dof, "yield-force", "yield-moment");
+    sp.law.post_yield_ratio = n->number("post-yield-ratio");
+    sp.law.unloading_exponent = n->number("unloading-exponent");
+    sp.where = n->where();
+    m.add_nonlinear_spring(sp);
+  }
+  for (const scene::Node* n : s.children("support")) {
+    const auto fixed = dof_set(*n, "dofs");
+    const bool by_node = n->integer("node") >= 0, by_plane = n->text("plane") != "none";
+    if (by_node == by_plane) throw n->error("expected either 'node' or 'plane' (one of them)");
+    if (by_node) {
+      m.supports.push_back({n->integer("node"), fixed, n->where()});
+      continue;
+    }
+    const int axis = n->text("plane") == "x" ? 0 : n->text("plane") == "y" ? 1 : 2;
+    int count = 0;
+    for (const Node& node : m.nodes)
+      if (std::abs(node.position(axis) - n->number("at")) <= 1e-3) {
+        m.supports.push_back({node.id, fixed, n->where()});
+        ++count;
+      }
+    if (count == 0) throw n->error("at", "no structure node lies on this plane (within 1 mm)");
+  }
+  for (const scene::Node* n : s.children("equal-dof"))
+    m.constraints.push_back({n->integer("leader"), n->integer("follower"), dof_set(*n, "dofs"), n->where()});
+  for (const scene::Node* n : s.children("rail-line")) {
+    const std::string& side = n->text("side");
+    RailSpec r{node_list(*n, "nodes", 2, 1u << 30), side == "left" ? 1 : side == "right" ? -1 : 0,
+               n->number("offset-y"), n->number("offset-z"), n->where()};
+    if (r.side == 0 && r.offset_y == 0.0) r.offset_y = b;
+    out.rails.push_back(r);
+  }
+  return out;
+}
+
+}  // namespace
+
+StructureModel structure_model_from_scene(const scene::Node& structure, double rail_half_spacing) {
+  return parse(structure, rail_half_spacing).model;
+}
+
+std::shared_ptr<const FlexibleStructure> build_flexible_structure(const scene::Node& s, double b) {
+  ParsedStructure parsed = parse(s, b);
+  auto out = std::make_shared<FlexibleStructure>();
+  out->model = std::move(parsed.model);
+  const StructureModel& m = out->model;
+  if (m.nodes.empty())
+    throw s.error("a modal structure needs nodes and elements: expected a generator (<girder-bridge>, <viaduct>), "
+                  "<gmsh> or <node>s with elements");
+  if (parsed.rails.empty())
+    throw s.error("a modal structure needs at least one <rail-line> (or a generator, which makes them): the "
+                  "rails must know where they sit");
+
+  ModalAnalysisOptions options;
+  options.mode_count = s.integer("modes");
+  if (s.number("cutoff") > 0.0) options.cutoff_frequency = s.number("cutoff");
+  ModalDamping damping;
+  damping.uniform_ratio = s.number("damping");
+  damping.rayleigh_mass = s.number("rayleigh-mass");
+  damping.rayleigh_stiffness = s.number("rayleigh-stiffness");
+  out->basis = modal_analysis(m, options, damping);  // validates first (InputError at the item)
+  const ModalBasis& basis = out->basis;
+  for (int i = 0; i < basis.mode_count(); ++i)
+    if (basis.eigenvalues(i) < 1e-6 * std::max(1.0, basis.eigenvalues(basis.mode_count() - 1)))
+      throw s.error("mode " + std::to_string(i + 1) + " is a rigid-body mode (f = " +
+                    std::to_string(basis.frequencies(i)) +
+                    " Hz): expected a supported structure (add <support>s so it cannot move freely)");
+
+  for (const RailSpec& r : parsed.rails) {
+    for (int side : {+1, -1}) {
+      if (r.side != 0 && r.side != side) continue;
+      const double y = r.side == 0 ? side * r.offset_y : r.offset_y;
+      CarriedRail rail{side, 0.0, 0.0, RailLine(m, r.nodes, {0.0, y, r.offset_z}, r.where)};
+      const double x0 = m.nodes[static_cast<std::size_t>(m.node_index(r.nodes.front(), r.where))].position.x();
+      const double x1 = m.nodes[static_cast<std::size_t>(m.node_index(r.nodes.back(), r.where))].position.x();
+      if (x1 <= x0 || std::abs((x1 - x0) - rail.line.length()) > 1e-6 * rail.line.length())
+        throw InputError(r.where, "rail line: expected nodes in ascending track position x along a straight line, "
+                                  "found a chain from x = " + std::to_string(x0) + " m to " + std::to_string(x1) +
+                                  " m of length " + std::to_string(rail.line.length()) + " m");
+      rail.start = x0;
+      rail.end = x1;
+      for (const CarriedRail& other : out->rails)
+        if (other.side == side && rail.start < other.end && other.start < rail.end)
+          throw InputError(r.where, std::string("rail line: the ") + (side > 0 ? "left" : "right") +
+                                        " rail overlaps another rail line of the same side");
+      out->rails.push_back(std::move(rail));
+    }
+  }
+
+  for (const scene::Node* n : s.children("monitor")) {
+    const Eigen::Vector3d p(n->number("x"), n->number("y"), n->number("z"));
+    int best = 0;
+    double distance = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < m.nodes.size(); ++i)
+      if (const double d = (m.nodes[i].position - p).norm(); d < distance) distance = d, best = static_cast<int>(i);
+    out->monitors.push_back({n->text("name"), best, m.nodes[static_cast<std::size_t>(best)].id});
+  }
+
+  for (std::size_t i = 0; i < m.springs.size(); ++i) {
+    const NonlinearSpring& sp = m.springs[i];
+    ModalSpring ms{"spring" + std::to_string(i + 1), sp.law, Eigen::RowVectorXd::Zero(basis.mode_count())};
+    const int dof = static_cast<int>(sp.dof);
+    ms.row = basis.node_shapes(m.node_index(sp.first_node, sp.where)).row(dof);
+    if (sp.second_node) ms.row -= basis.node_shapes(m.node_index(*sp.second_node, sp.where)).row(dof);
+    out->springs.push_back(std::move(ms));
+  }
+  if (basis.damper_modal_matrix.size() > 0 && basis.damper_modal_matrix.cwiseAbs().maxCoeff() > 0.0) {
+    out->damping_coupling = basis.damper_modal_matrix;
+    out->damping_coupling.diagonal().setZero();
+  }
+  return out;
+}
+
+}  // namespace quakerail::structure

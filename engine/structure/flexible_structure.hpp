@@ -1,0 +1,70 @@
+#pragma once
+// The flexible railway structure as the solver sees it (MODEL.md §7): the FE
+// model reduced to its modes, the rails it carries, the nonlinear springs acting
+// as pseudo-forces on the modes, and the points it records. Built once from the
+// scene's <structure kind="modal">, then read-only (shared by runs).
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "scene/document.hpp"
+#include "structure/hysteresis.hpp"
+#include "structure/modal.hpp"
+#include "structure/model.hpp"
+
+namespace quakerail::structure {
+
+/// One rail carried by the structure between track positions `start` and `end`.
+struct CarriedRail {
+  int side = +1;  ///< +1 left, −1 right
+  double start = 0.0, end = 0.0;  ///< m, track positions of the chain's ends
+  RailLine line;
+};
+
+/// A node whose motion is recorded (channels structure.<name>.*).
+struct StructureMonitor {
+  std::string name;
+  int node_index = 0;
+  int node_id = 0;
+};
+
+/// A nonlinear spring seen from the modes: deformation δ = row·q; force on the
+/// modes rowᵀ·(k0 δ − f(δ)) (its k0 is already in the modal stiffness).
+struct ModalSpring {
+  std::string name;  ///< e.g. "spring3" (channels)
+  HysteresisParameters law;
+  Eigen::RowVectorXd row;
+};
+
+struct FlexibleStructure {
+  StructureModel model;
+  ModalBasis basis;
+  std::vector<CarriedRail> rails;
+  std::vector<StructureMonitor> monitors;
+  std::vector<ModalSpring> springs;
+  /// Φᵀ C Φ of the dampers without its diagonal (in basis.damping_coefficients);
+  /// empty when there are no dampers.
+  Eigen::MatrixXd damping_coupling;
+
+  int mode_count() const { return basis.mode_count(); }
+  /// The rail of that side that carries track position x, or null (rigid ground).
+  const CarriedRail* rail_at(int side, double x) const {
+    for (const CarriedRail& r : rails)
+      if (r.side == side && x >= r.start && x <= r.end) return &r;
+    return nullptr;
+  }
+};
+
+/// From <structure kind="modal">: generators, Gmsh meshes, nodes and elements,
+/// supports, rail lines, monitors; validates (InputError at the offending line),
+/// then computes the modes. `rail_half_spacing`: the lateral position of the
+/// rails for <rail-line side="both" offset-y="0"> and the generators (m).
+std::shared_ptr<const FlexibleStructure> build_flexible_structure(const scene::Node& structure,
+                                                                  double rail_half_spacing);
+
+/// The structure model of a <structure> element before modal analysis (for
+/// `quakerail modes` and tests); rail lines are not resolved.
+StructureModel structure_model_from_scene(const scene::Node& structure, double rail_half_spacing);
+
+}  // namespace quakerail::structure
