@@ -37,6 +37,8 @@ CLI::App* add_plot_study_command(CLI::App& app, PlotStudyCommand& c) {
   CLI::App* s = app.add_subcommand("plot-study", "Plot a study's limits.csv: the derailment-limit diagram (matplotlib).");
   s->add_option("directory", c.directory, "Study output directory")->required();
   s->add_option("--out", c.out, "Figure directory (default: DIR/figures)");
+  s->add_option("--bound", c.bound, "Draw a horizontal reference line at this value (SI), e.g. g*b0/h_G");
+  s->add_option("--bound-label", c.bound_label, "Legend text of the reference line");
   return s;
 }
 
@@ -93,7 +95,12 @@ int run_plot_study(const PlotStudyCommand& c) {
   const std::string out = c.out.empty() ? (fs::path(c.directory) / "figures").string() : c.out;
   const pid_t pid = fork();
   if (pid == 0) {
-    execl(python.c_str(), python.c_str(), script.c_str(), c.directory.c_str(), "--out", out.c_str(), nullptr);
+    std::vector<const char*> args{python.c_str(), script.c_str(), c.directory.c_str(), "--out", out.c_str()};
+    if (!c.bound.empty()) {
+      args.insert(args.end(), {"--bound", c.bound.c_str(), "--bound-label", c.bound_label.c_str()});
+    }
+    args.push_back(nullptr);
+    execv(python.c_str(), const_cast<char* const*>(args.data()));
     _exit(127);
   }
   int status = 0;

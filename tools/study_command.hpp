@@ -18,6 +18,8 @@ struct StudyCommand {
 struct PlotStudyCommand {
   std::string directory;
   std::string out;  ///< default DIR/figures
+  std::string bound;  ///< optional reference line (SI), e.g. g·b0/h_G
+  std::string bound_label = "quasi-static bound";
 };
 
 CLI::App* add_study_command(CLI::App& app, StudyCommand& command);

@@ -13,11 +13,15 @@ namespace fs = std::filesystem;
 
 Plan::Plan(const Study& study) : study_(study), grid_(grid_size(study)) {
   if (study.search) {
-    stride_ = 2 + study.search->max_bisections;
+    const Search& s = *study.search;
+    stride_ = 2 + s.scan + s.max_bisections;
     points_.assign(static_cast<size_t>(grid_), Point{});
     for (auto& p : points_) {
-      p.lower = study.search->lower;
-      p.upper = study.search->upper;
+      p.lower = s.lower;
+      p.upper = s.upper;
+      for (int k = 0; k < s.scan; ++k)
+        p.scan_values.push_back(std::stod(format_number(s.lower + (s.upper - s.lower) * (k + 1) / (s.scan + 1))));
+      p.scan_derailed.assign(static_cast<size_t>(s.scan), -1);
     }
     brackets_pending_ = grid_;
   }
@@ -48,12 +52,18 @@ std::optional<RunSpec> Plan::next() {
     }
   }
   if (brackets_pending_ > 0) return std::nullopt;
+  const int scan = study_.search->scan;
   for (size_t g = 0; g < points_.size(); ++g) {
     Point& p = points_[g];
+    if (p.phase == Point::Phase::Scan && p.scan_started < scan) {
+      const int k = p.scan_started++;
+      ++outstanding_;
+      return make(static_cast<long>(g), 2 + k, p.scan_values[static_cast<size_t>(k)]);
+    }
     if (p.phase == Point::Phase::Bisect && !p.waiting) {
       p.waiting = true;
       ++outstanding_;
-      return make(static_cast<long>(g), 2 + p.step, 0.5 * (p.lower + p.upper));
+      return make(static_cast<long>(g), 2 + scan + p.step, 0.5 * (p.lower + p.upper));
     }
   }
   return std::nullopt;
@@ -69,7 +79,11 @@ void Plan::complete(const RunRecord& r) {
   ++p.completed;
   const bool failed = r.status != "completed";
   const Search& s = *study_.search;
-  auto narrow_enough = [&] { return p.upper - p.lower <= s.tolerance * (1 + 1e-9) || 2 + p.step >= stride_; };
+  auto narrow_enough = [&] { return p.upper - p.lower <= s.tolerance * (1 + 1e-9) || 2 + s.scan + p.step >= stride_; };
+  auto start_bisection = [&] {
+    p.phase = narrow_enough() ? Point::Phase::Done : Point::Phase::Bisect;
+    if (p.phase == Point::Phase::Done) p.status = "found";
+  };
   if (p.phase == Point::Phase::Bracket) {
     if (failed) {
       p.status = "failed";
@@ -85,9 +99,10 @@ void Plan::complete(const RunRecord& r) {
       p.status = "not-bracketed";
       p.message = !p.upper_derails ? "no derailment at the upper bound " + format_number(p.upper)
                                    : "derailment already at the lower bound " + format_number(p.lower);
+    } else if (s.scan > 0) {
+      p.phase = Point::Phase::Scan;
     } else {
-      p.phase = narrow_enough() ? Point::Phase::Done : Point::Phase::Bisect;
-      if (p.phase == Point::Phase::Done) p.status = "found";
+      start_bisection();
     }
     if (brackets_pending_ == 0) {
       std::string upper, lower;
@@ -110,6 +125,29 @@ void Plan::complete(const RunRecord& r) {
                                            "already at lower = " + format_number(s.lower) + " for " + lower +
                                                "; expected none at the lower bound (lower 'lower')");
     }
+    return;
+  }
+  if (p.phase == Point::Phase::Scan) {
+    const size_t k = static_cast<size_t>(step - 2);
+    p.scan_derailed[k] = r.derailed() ? 1 : 0;
+    if (failed && p.status.empty()) {
+      p.status = "failed";
+      p.message = "run " + std::to_string(r.index) + " failed: " + r.error;
+    }
+    if (++p.scan_completed < s.scan) return;
+    if (!p.status.empty()) {
+      p.phase = Point::Phase::Done;
+      return;
+    }
+    // Bisect below the smallest scanned value that derails.
+    for (size_t j = 0; j < p.scan_values.size(); ++j) {
+      if (p.scan_derailed[j] == 1) {
+        p.upper = p.scan_values[j];
+        break;
+      }
+      p.lower = p.scan_values[j];
+    }
+    start_bisection();
     return;
   }
   // Bisection: the value actually run is the one in the row (as formatted).

@@ -28,7 +28,7 @@ struct Limit {
 /// Which runs a study consists of. Not thread-safe (the coordinator locks).
 /// Run indices are fixed by the study alone: a sweep numbers its grid points;
 /// a search gives grid point g the indices g·stride … g·stride + stride − 1
-/// (upper bound, lower bound, then the midpoints in order).
+/// (upper bound, lower bound, the scanned values, then the midpoints in order).
 class Plan {
  public:
   explicit Plan(const Study& study);
@@ -44,9 +44,11 @@ class Plan {
 
  private:
   struct Point {
-    enum class Phase { Bracket, Bisect, Done } phase = Phase::Bracket;
+    enum class Phase { Bracket, Scan, Bisect, Done } phase = Phase::Bracket;
     double lower = 0.0, upper = 0.0;
-    int started = 0, completed = 0, step = 0;
+    int started = 0, completed = 0, step = 0, scan_started = 0, scan_completed = 0;
+    std::vector<double> scan_values;  ///< as run (formatted and read back)
+    std::vector<int> scan_derailed;   ///< 1 derailed, 0 not, −1 not known yet
     bool upper_derails = false, lower_derails = false, waiting = false;
     std::string status, message;
   };

@@ -143,12 +143,17 @@ std::vector<ElementSpec> build_schema() {
        "Bisection of one scene value per grid point: the smallest value that derails. Runs `lower` and `upper` "
        "first (every grid point), checks that `upper` derails and `lower` does not (an error at this element's "
        "line otherwise), then halves the bracket until it is no wider than `tolerance`. The critical value "
-       "reported is the bracket's midpoint. Assumes that derailment is monotonic in the value.",
+       "reported is the bracket's midpoint. Bisection alone assumes that derailment is monotonic in the value; "
+       "with `scan`, the bisection starts below the smallest scanned value that derails.",
        {text("path", "", "Scene path, e.g. `excitation.lateral.sine.amplitude`.", true),
         text("name", "", "Column name (default: the path)."),
         text("lower", "", "Lower bound: expected not to derail.", true),
         text("upper", "", "Upper bound: expected to derail.", true),
-        text("tolerance", "", "Width of the final bracket.", true)},
+        text("tolerance", "", "Width of the final bracket.", true),
+        integer("scan", "0",
+                "After the bounds, try this many evenly spaced values between them (in parallel) and bisect "
+                "below the smallest that derails: a guard against a limit that is not monotonic in the value.",
+                0, 1000)},
        {}});
   s.push_back({"metrics",
                "What to record per run (table columns). `derailed` is always recorded.",
@@ -495,8 +500,9 @@ Study read_study(const std::string& path, const std::vector<scene::Override>& ex
       throw q->error("upper", "empty bracket: expected upper > lower, found " + format_number(search.upper) +
                                   " ≤ " + format_number(search.lower) + " (SI)");
     if (!(search.tolerance > 0)) throw q->error("tolerance", "expected a tolerance > 0");
-    search.max_bisections =
-        std::max(0, static_cast<int>(std::ceil(std::log2((search.upper - search.lower) / search.tolerance) - 1e-12)));
+    search.scan = q->integer("scan");
+    const double width = (search.upper - search.lower) / (search.scan + 1);
+    search.max_bisections = std::max(0, static_cast<int>(std::ceil(std::log2(width / search.tolerance) - 1e-12)));
     s.search = search;
   }
   // Column names must be unique (one table).

@@ -32,7 +32,8 @@ struct Search {
   double lower = 0.0, upper = 0.0, tolerance = 0.0;  ///< SI
   std::string unit;                                  ///< SI unit of the value, for columns
   SourceLocation where, lower_where, upper_where;
-  int max_bisections = 0;  ///< halvings until upper − lower ≤ tolerance
+  int scan = 0;            ///< evenly spaced values tried between the bounds before bisecting
+  int max_bisections = 0;  ///< halvings until the bracket is ≤ tolerance
 };
 
 struct Study {

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <unistd.h>
 
 #include "study/runner.hpp"
 #include "study/study.hpp"
@@ -20,7 +21,7 @@ const std::string kSource = QUAKERAIL_SOURCE_DIR;
 
 /// Writes a study into a temporary directory beside a copy-free reference to the project's scenes.
 std::string write_study(const std::string& name, const std::string& body) {
-  const fs::path dir = fs::temp_directory_path() / "quakerail-study-unit";
+  const fs::path dir = fs::temp_directory_path() / ("quakerail-study-unit-" + std::to_string(getpid()));
   fs::create_directories(dir);
   const fs::path file = dir / (name + ".xml");
   std::ofstream(file) << "<?xml version=\"1.0\"?>\n<study name=\"" << name << "\">\n  <scene file=\"" << kSource
@@ -191,7 +192,7 @@ TEST(Study, CsvLinesRoundTripWithQuotes) {
 TEST(Study, TableDropsAPartialLastLineAndKeepsWholeRows) {
   const qs::Study s = qs::read_study(write_study("table",
       "  <parameter name=\"a\" path=\"excitation.lateral.sine.amplitude\" values=\"1 m/s^2, 2 m/s^2\"/>\n"));
-  const fs::path dir = fs::temp_directory_path() / "quakerail-study-unit" / "table-out";
+  const fs::path dir = fs::temp_directory_path() / ("quakerail-study-unit-" + std::to_string(getpid())) / "table-out";
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string path = (dir / "table.csv").string();
@@ -206,6 +207,36 @@ TEST(Study, TableDropsAPartialLastLineAndKeepsWholeRows) {
   EXPECT_EQ(reopened.previous().at(0).metrics[2], "1.5");
   std::ifstream in(path);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_EQ(text.find("compl"), std::string::npos);
+  EXPECT_EQ(text.find("1,2,compl"), std::string::npos);
+  EXPECT_EQ(text.back(), '\n');
   fs::remove_all(dir);
+}
+
+TEST(Study, ScanFindsTheSmallestDerailingValueWhenTheLimitIsNotMonotonic) {
+  // Derails in [4.4, 5.2) and from 5.9 on, as the car does at 1.1 Hz.
+  auto derails = [](double a) { return (a >= 4.4 && a < 5.2) || a >= 5.9; };
+  auto search = [&](int scan) {
+    const qs::Study s = qs::read_study(write_study("scan" + std::to_string(scan),
+        "  <search name=\"a\" path=\"excitation.lateral.sine.amplitude\" lower=\"0.5 m/s^2\" upper=\"7.5 m/s^2\" "
+        "tolerance=\"0.05 m/s^2\" scan=\"" + std::to_string(scan) + "\"/>\n"));
+    qs::Plan plan(s);
+    while (!plan.done()) {
+      std::vector<qs::RunSpec> batch;
+      while (auto spec = plan.next()) batch.push_back(*spec);
+      EXPECT_FALSE(batch.empty());
+      if (batch.empty()) break;
+      for (const auto& spec : batch) {
+        qs::RunRecord r{spec.index, spec.values, "completed", {derails(std::stod(spec.values.back())) ? "1" : "0"}, 0, ""};
+        plan.complete(r);
+      }
+    }
+    return plan.limits().at(0);
+  };
+  const qs::Limit plain = search(0), scanned = search(13);
+  EXPECT_GT(plain.lower, 5.2);  // bisection alone jumps over the lower window
+  EXPECT_EQ(scanned.status, "found");
+  EXPECT_LT(scanned.lower, 4.4);
+  EXPECT_GE(scanned.upper, 4.4);
+  EXPECT_LE(scanned.upper - scanned.lower, 0.05 + 1e-12);
+  EXPECT_EQ(scanned.runs, 2 + 13 + 4);  // bounds, scan, 0.5 → 0.03125 in four halvings
 }
