@@ -6,6 +6,16 @@
 #include "common/error.hpp"
 
 namespace quakerail::solver {
+namespace {
+
+/// Index of the first NaN or Inf (the place a failed step names).
+int first_non_finite(const Eigen::VectorXd& v) {
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i])) return static_cast<int>(i);
+  return -1;
+}
+
+}  // namespace
 
 NewmarkIntegrator::NewmarkIntegrator(Eigen::VectorXd mass_diagonal, Eigen::MatrixXd reference_damping,
                                      Eigen::MatrixXd reference_stiffness, NewmarkSettings settings)
@@ -67,6 +77,7 @@ StepReport NewmarkIntegrator::substep(int level, double t, Eigen::VectorXd& x, E
     if (!residual_.allFinite()) {
       report.finite = false;
       report.iterations = it;
+      report.worst_dof = first_non_finite(residual_);
       return report;
     }
     if (using_jacobian) newton_step_ = newton_lu_.solve(residual_);
@@ -88,6 +99,7 @@ StepReport NewmarkIntegrator::substep(int level, double t, Eigen::VectorXd& x, E
     report.iterations = it;
     if (!x_iterate_.allFinite()) {
       report.finite = false;
+      report.worst_dof = first_non_finite(x_iterate_);
       return report;
     }
     // Converged when the iterate moves by less than tolerance × the step's own

@@ -2,9 +2,11 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
+#include "common/constants.hpp"
 #include "structure/flexible_structure.hpp"
 
 namespace quakerail::solver {
@@ -59,7 +61,47 @@ SystemMatrices system_matrices(const Model& m) {
   return s;
 }
 
+/// J, ½·ẋᵀMẋ of the train's motion relative to the ground.
+double kinetic_energy(const Model& m, const Eigen::VectorXd& v) {
+  const int n = m.train.dof_count;
+  return 0.5 * m.train.mass.dot(v.head(n).cwiseAbs2());
+}
+
+/// W, power of the ground motion's inertial load −M·ι·ü_g on the relative motion.
+double ground_power(const Model& m, double t, const Eigen::VectorXd& v) {
+  const int n = m.train.dof_count;
+  return -(m.ground.lateral(t) * m.train.lateral_influence.dot(v.head(n)) +
+           m.ground.vertical(t) * m.train.vertical_influence.dot(v.head(n)));
+}
+
 }  // namespace
+
+bool Simulation::runaway_energy(double power_before, RunResult& result) {
+  // Energy conservation bounds the relative motion's kinetic energy by what can
+  // have been put into it: the initial kinetic energy and the ground's work
+  // (both in energy_input), the forward travel the creep forces draw on, and
+  // the train falling through its own CG height. A stable integration stays
+  // far below; an unstable one passes it long before overflowing.
+  const double dt = model_.solver.time_step;
+  state_.energy_input += 0.5 * dt * (std::abs(power_before) + std::abs(ground_power(model_, state_.time, state_.velocity)));
+  const double energy = kinetic_energy(model_, state_.velocity);
+  const double bound = state_.energy_input + energy_reserve_;
+  if (energy <= bound) return false;
+  Eigen::Index worst = 0;
+  model_.train.mass.cwiseProduct(state_.velocity.head(model_.train.dof_count).cwiseAbs2()).maxCoeff(&worst);
+  char cause[320];
+  std::snprintf(cause, sizeof cause,
+                "runaway energy: the kinetic energy of the motion relative to the ground, %.4g J, exceeds the %.4g J "
+                "the run can have supplied (forward travel, a fall through the CG height, the ground motion's work "
+                "and the initial motion)",
+                energy, bound);
+  result.status = RunStatus::Failed;
+  result.failure_time = state_.time;
+  result.failure_place = model_.train.dof_names[worst];
+  result.message = SimulationError(state_.time, result.failure_place, cause).what();
+  state_ = last_good_;
+  return true;
+}
 
 Simulation::Simulation(const Model& model)
     : model_(model),
@@ -85,6 +127,13 @@ Simulation::Simulation(const Model& model)
   history_ = output::TimeHistory(make_channels(), rows);
   events_.reserve(4096);
   if (model.body_contact) body_contact_monitor_ = bodycontact::ContactMonitor(model.body_contact->points.size());
+  double mass = 0.0, height = 0.0;
+  for (const vehicle::Body& b : model.train.bodies) {
+    mass += b.mass;
+    height = std::max(height, b.cg_height);
+  }
+  energy_reserve_ = 0.5 * mass * model.train.speed * model.train.speed + mass * kStandardGravity * height;
+  last_good_ = state_;  // sized here, so that the copy before each step does not allocate
 }
 
 void Simulation::settle_on_structure() {
@@ -367,11 +416,14 @@ RunResult Simulation::run(const std::function<void(double)>& progress, double un
     update_events();
     update_body_contact_events();
     record();
+    state_.energy_input = kinetic_energy(model_, state_.velocity);
   }
   const double dt = model_.solver.time_step;
   const long total_steps = std::lround(duration / dt);
   const long report_every = std::max(1L, total_steps / 200);
   while (state_.steps < total_steps) {
+    last_good_ = state_;  // equal sizes: copied without allocating
+    const double power_before = ground_power(model_, state_.time, state_.velocity);
     const StepReport report = integrator_.step(state_.time, state_.position, state_.velocity, state_.acceleration,
                                                force, commit);
     state_.iterations += report.iterations;
@@ -383,8 +435,10 @@ RunResult Simulation::run(const std::function<void(double)>& progress, double un
       result.failure_time = state_.time;
       // Name the body whose motion went wrong first.
       std::string place = report.worst_dof >= 0 ? model_.dof_name(report.worst_dof) : "the train";
+      // A non-finite acceleration at the start of the step: the forces there were not finite.
       for (int d = 0; d < model_.dof_count(); ++d)
-        if (!std::isfinite(state_.position[d]) || !std::isfinite(state_.velocity[d])) {
+        if (!std::isfinite(state_.position[d]) || !std::isfinite(state_.velocity[d]) ||
+            !std::isfinite(last_good_.acceleration[d])) {
           place = model_.dof_name(d);
           break;
         }
@@ -396,8 +450,10 @@ RunResult Simulation::run(const std::function<void(double)>& progress, double un
                                           std::to_string(model_.solver.max_subdivisions) + " subdivisions of the step";
       result.failure_place = place;
       result.message = SimulationError(state_.time, place, cause).what();
+      state_ = last_good_;  // not the failed iterate (nor half of a subdivided step)
       break;
     }
+    if (runaway_energy(power_before, result)) break;
     ++state_.steps;
     update_events();
     update_body_contact_events();

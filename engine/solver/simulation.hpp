@@ -75,6 +75,7 @@ class Simulation {
 
  private:
   void settle_on_structure();
+  friend struct CheckpointAccess;  // solver/checkpoint.cpp saves and restores what the loop keeps
   void update_events();
   void update_body_contact_events();
   void record();
@@ -89,6 +90,11 @@ class Simulation {
   long steps_per_sample_ = 1;
   int last_iterations_ = 0;
   bodycontact::ContactMonitor body_contact_monitor_;
+  /// The state before the step in progress: what a failed run keeps.
+  State last_good_;
+  /// J, ½·M·V² + M·g·h: the forward travel and a fall through the CG height (runaway-energy bound).
+  double energy_reserve_ = 0.0;
+  bool runaway_energy(double power_before, RunResult& result);
   std::function<bool(const Simulation&)> stop_;
 };
 

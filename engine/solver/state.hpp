@@ -33,6 +33,10 @@ struct State {
   long iterations = 0;
   long subdivided_steps = 0;
   int max_iterations_in_a_step = 0;
+  /// J: energy supplied to the motion relative to the ground so far — the
+  /// initial kinetic energy plus ∫|P| dt of the ground's inertial load (the
+  /// runaway-energy check, docs/robustness.md).
+  double energy_input = 0.0;
 };
 
 }  // namespace quakerail::solver

@@ -1,13 +1,20 @@
-// A run that cannot converge stops with exit code 1, names time, place and
-// cause, keeps what it computed, and its summary says "failed".
+// A run that fails — no convergence, a non-finite state, runaway energy —
+// stops with exit code 1, names time, place and cause, keeps what it computed
+// up to its last good state, and its summary says "failed".
 #include <gtest/gtest.h>
 
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
+
+#include "output/run_directory.hpp"
+#include "scene/document.hpp"
+#include "solver/model.hpp"
+#include "solver/simulation.hpp"
 
 namespace {
 
@@ -54,6 +61,83 @@ TEST(FailureRegression, NonConvergenceStopsWithTimePlaceCauseAndKeepsResults) {
   EXPECT_LE(last_time, failure_time + 1e-9);
   EXPECT_GT(last_time, failure_time - 0.01);
   std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- each kind of numerical failure
+// Through the library, with a model broken on purpose after compiling: the
+// message names time, place (a DOF) and cause, the state kept is the last good
+// one, and the run directory's summary says "failed".
+
+namespace {
+
+quakerail::solver::Model paper_excitation(double duration) {
+  return quakerail::solver::compile(quakerail::scene::read_scene(
+      kSource + "/scenes/paper-excitation-stiff.xml", {{"solver.duration", std::to_string(duration) + " s"}}));
+}
+
+void expect_failed_summary(const quakerail::solver::Simulation& sim, const quakerail::solver::RunResult& r,
+                           const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / name;
+  std::filesystem::remove_all(dir);
+  quakerail::output::write_run_directory(dir.string(), sim, r, {});
+  std::ifstream in(dir / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(in);
+  EXPECT_EQ(summary["status"], "failed");
+  EXPECT_EQ(summary["error"]["place"], r.failure_place);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(FailureRegression, NonFiniteForceNamesTimePlaceCause) {
+  auto model = paper_excitation(0.1);
+  // A suspension spring whose stiffness is NaN: the first force evaluation is not finite.
+  for (auto& e : model.train.elements)
+    if (e.name.find("car1.primary.") == 0) {
+      e.law.stiffness = std::numeric_limits<double>::quiet_NaN();
+      break;
+    }
+  quakerail::solver::Simulation sim(model);
+  const auto r = sim.run();
+  ASSERT_EQ(r.status, quakerail::solver::RunStatus::Failed);
+  EXPECT_NE(r.message.find("simulation failed at t = 0.000000 s in car1."), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("the solution became non-finite (NaN or Inf)"), std::string::npos) << r.message;
+  EXPECT_EQ(r.failure_place.find("car1."), 0u) << r.failure_place;
+  expect_failed_summary(sim, r, "quakerail-failure-non-finite");
+}
+
+TEST(FailureRegression, RunawayEnergyNamesTimePlaceCauseAndKeepsTheLastGoodState) {
+  auto model = paper_excitation(0.2);
+  // Negative damping in the secondary lateral suspension feeds energy into the
+  // motion on every step: an instability that stays finite for a while.
+  for (auto& e : model.train.elements)
+    if (e.name.find(".secondary.air-spring-y.") != std::string::npos) e.law.damping = -2e7;
+  quakerail::solver::Simulation sim(model);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(model.train.dof_count), v = x;
+  v[0] = 1e-3;  // car1.carbody.y: a seed for the instability
+  sim.set_initial_state(x, v);
+  const auto r = sim.run();
+  ASSERT_EQ(r.status, quakerail::solver::RunStatus::Failed) << "the negative damping should have run away";
+  EXPECT_NE(r.message.find("simulation failed at t = "), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find(" in car1."), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("runaway energy: the kinetic energy of the motion relative to the ground"),
+            std::string::npos)
+      << r.message;
+  EXPECT_GT(r.failure_time, 0.0);
+  EXPECT_LT(r.failure_time, 0.2);
+  // The state kept is the last one that passed every check, one step before.
+  EXPECT_TRUE(sim.state().position.allFinite());
+  EXPECT_NEAR(sim.state().time, r.failure_time - model.solver.time_step, 1e-9);
+  expect_failed_summary(sim, r, "quakerail-failure-runaway");
+}
+
+TEST(FailureRegression, OrdinaryRunsStayFarBelowTheEnergyBound) {
+  // The paper's excitation with derailment and landing: no runaway reported.
+  const auto model = paper_excitation(2.0);
+  quakerail::solver::Simulation sim(model);
+  const auto r = sim.run();
+  EXPECT_EQ(r.status, quakerail::solver::RunStatus::Completed) << r.message;
+  EXPECT_GT(sim.state().energy_input, 0.0);
 }
 
 }  // namespace
