@@ -11,9 +11,11 @@
 #include <iostream>
 
 #include "common/error.hpp"
+#include "common/units.hpp"
 #include "output/run_directory.hpp"
 #include "scene/document.hpp"
 #include "scene/schema.hpp"
+#include "solver/checkpoint.hpp"
 #include "solver/model.hpp"
 #include "solver/simulation.hpp"
 #include "study/study.hpp"
@@ -67,7 +69,11 @@ int main(int argc, char** argv) {
   bool quiet = false;
 
   CLI::App* run = app.add_subcommand("run", "Run a scene and write a run directory (summary.json, events.csv, timeseries.csv).");
-  run->add_option("scene", scene_path, "Scene file (XML)")->required();
+  run->add_option("scene", scene_path, "Scene file (XML); none with --resume");
+  std::string checkpoint_every, resume_dir;
+  run->add_option("--checkpoint-every", checkpoint_every,
+                  "Write the state to RUN_DIR/checkpoint.bin every so much simulated time (e.g. 1s)");
+  run->add_option("--resume", resume_dir, "Continue the run in RUN_DIR from its checkpoint (same scene and options)");
   run->add_option("--out", out_dir, "Run directory (default: runs/<scene name>)");
   run->add_option("--set", sets, "Override a scene value: PATH=VALUE (see docs/scene-format.md); repeatable");
   run->add_option("--solver", solver_name, "Solver")->check(CLI::IsMember({"modal"}));
@@ -138,6 +144,43 @@ int main(int argc, char** argv) {
     }
   }
 
+  // Checkpoint and restart: --resume takes the scene, overrides and solver
+  // from the run directory's checkpoint.
+  quakerail::solver::CheckpointInfo checkpoint;
+  if (app.got_subcommand("run")) {
+    try {
+      if (!resume_dir.empty()) {
+        checkpoint = quakerail::solver::read_checkpoint_info(quakerail::solver::checkpoint_path(resume_dir));
+        if (!scene_path.empty() || !sets.empty())
+          throw quakerail::InputError({}, "run --resume: expected no scene and no --set (they come from the "
+                                          "checkpoint), found " + (scene_path.empty() ? "--set" : "'" + scene_path + "'"));
+        scene_path = checkpoint.arguments.scene_path;
+        sets = checkpoint.arguments.overrides;
+        solver_name = checkpoint.arguments.solver;
+        out_dir = resume_dir;
+      } else if (scene_path.empty()) {
+        throw quakerail::InputError({}, "run: expected a scene file (or --resume RUN_DIR), found none");
+      }
+      if (!checkpoint_every.empty()) {
+        try {
+          checkpoint.arguments.checkpoint_every = quakerail::parse_quantity(checkpoint_every, quakerail::dim::time);
+        } catch (const std::invalid_argument& e) {
+          throw quakerail::InputError({}, std::string("--checkpoint-every: ") + e.what());
+        }
+        if (!(checkpoint.arguments.checkpoint_every > 0.0))
+          throw quakerail::InputError({}, "--checkpoint-every: expected a positive time (e.g. 1s), found '" +
+                                              checkpoint_every + "'");
+      }
+      checkpoint.arguments.scene_path = std::filesystem::absolute(scene_path).string();
+      checkpoint.arguments.overrides = sets;
+      checkpoint.arguments.solver = solver_name;
+      checkpoint.scene_digest = quakerail::solver::file_digest(scene_path);
+    } catch (const quakerail::InputError& e) {
+      std::cerr << e.what() << "\n";
+      return kExitBadInput;
+    }
+  }
+
   try {
     const auto overrides = parse_overrides(sets);
     const quakerail::scene::Node scene = quakerail::scene::read_scene(scene_path, overrides);
@@ -160,9 +203,23 @@ int main(int argc, char** argv) {
     info.overrides = sets;
     info.solver = solver_name;
 
+    const bool checkpointing = checkpoint.arguments.checkpoint_every > 0.0 || !resume_dir.empty();
+    if (checkpointing && model.solver.method != "modal")
+      throw quakerail::InputError({}, "--checkpoint-every/--resume: expected the modal solver (the rigid-body "
+                                      "engine's own state is not saved), found '" + model.solver.method + "'");
     quakerail::solver::Simulation simulation(model);
     ProgressBar bar(quiet);
-    const quakerail::solver::RunResult result = simulation.run([&](double f) { bar(f); });
+    if (!resume_dir.empty()) {
+      const auto saved = quakerail::solver::read_checkpoint_info(quakerail::solver::checkpoint_path(resume_dir));
+      if (saved.scene_digest != checkpoint.scene_digest)
+        throw quakerail::InputError({scene_path, 0}, "run --resume: expected the scene the checkpoint was written "
+                                                     "from, found the file changed since");
+      quakerail::solver::restore_checkpoint(quakerail::solver::checkpoint_path(resume_dir), simulation);
+    }
+    const quakerail::solver::RunResult result =
+        checkpointing
+            ? quakerail::solver::run_with_checkpoints(simulation, out_dir, checkpoint, [&](double f) { bar(f); })
+            : simulation.run([&](double f) { bar(f); });
     quakerail::output::write_run_directory(out_dir, simulation, result, info);
 
     if (!quiet) {

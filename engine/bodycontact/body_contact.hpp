@@ -138,6 +138,8 @@ class ContactMonitor {
   /// Updates point p with its committed result at time t; says whether a contact began or ended.
   Change update(size_t p, double time, const PointResult& result);
   const std::vector<Record>& records() const { return records_; }
+  /// Sets the records (restart from a checkpoint).
+  void restore(std::vector<Record> records) { records_ = std::move(records); }
 
  private:
   std::vector<Record> records_;

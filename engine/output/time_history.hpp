@@ -21,6 +21,8 @@ class TimeHistory {
   const std::vector<Channel>& channels() const { return channels_; }
   int channel_index(const std::string& name) const;  ///< −1 if absent
   double value(size_t row, int channel) const { return data_[row * channels_.size() + channel]; }
+  /// Row `row` (channels().size() values); rows are contiguous.
+  const double* row(size_t row) const { return &data_[row * channels_.size()]; }
   /// CSV with a header "name [unit]" per column. Written to a temporary file
   /// and renamed, so a reader never sees half a file.
   void write_csv(const std::string& path) const;

@@ -59,6 +59,7 @@ class NewmarkIntegrator {
   long jacobian_evaluations() const { return jacobian_evaluations_; }
 
  private:
+  friend struct CheckpointAccess;  // the Jacobian kept between steps is part of a checkpoint
   StepReport substep(int level, double t, Eigen::VectorXd& x, Eigen::VectorXd& v, Eigen::VectorXd& a,
                      const ForceFunction& force);
   StepReport advance(int level, double& t, Eigen::VectorXd& x, Eigen::VectorXd& v, Eigen::VectorXd& a,
