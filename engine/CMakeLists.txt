@@ -1,6 +1,6 @@
 # The engine library: one folder per module; each module's sources are picked up
 # by folder so that adding a file needs no edit here.
-set(QUAKERAIL_MODULES common scene geometry vehicle contact excitation structure bodycontact solver output render study)
+set(QUAKERAIL_MODULES common scene geometry vehicle contact excitation structure bodycontact solver bullet output compare render study)
 set(QUAKERAIL_ENGINE_SOURCES)
 foreach(module IN LISTS QUAKERAIL_MODULES)
   file(GLOB module_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
@@ -11,6 +11,8 @@ add_library(quakerail_engine STATIC ${QUAKERAIL_ENGINE_SOURCES})
 target_include_directories(quakerail_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quakerail_engine
   PUBLIC Eigen3::Eigen
+  # Bullet double precision: the public define BT_USE_DOUBLE_PRECISION must match the library.
+  PUBLIC PkgConfig::BULLET64
   PRIVATE fcl
   PRIVATE tinyxml2::tinyxml2 nlohmann_json::nlohmann_json Spectra::Spectra assimp::assimp
           PkgConfig::OSMESA PNG::PNG Freetype::Freetype)

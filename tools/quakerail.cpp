@@ -22,6 +22,7 @@
 #include "study_command.hpp"
 #include "vehicle/modes.hpp"
 #include "visual_commands.hpp"
+#include "compare_command.hpp"
 
 namespace {
 
@@ -64,7 +65,7 @@ int main(int argc, char** argv) {
                "including derailment.\nExit codes: 0 success, 1 simulation failed, 2 bad input."};
   app.require_subcommand(1);
 
-  std::string scene_path, out_dir, solver_name = "modal";
+  std::string scene_path, out_dir, solver_name;
   std::vector<std::string> sets;
   bool quiet = false;
 
@@ -76,7 +77,8 @@ int main(int argc, char** argv) {
   run->add_option("--resume", resume_dir, "Continue the run in RUN_DIR from its checkpoint (same scene and options)");
   run->add_option("--out", out_dir, "Run directory (default: runs/<scene name>)");
   run->add_option("--set", sets, "Override a scene value: PATH=VALUE (see docs/scene-format.md); repeatable");
-  run->add_option("--solver", solver_name, "Solver")->check(CLI::IsMember({"modal"}));
+  run->add_option("--solver", solver_name, "Solver: modal or bullet (default: the scene's <solver method>)")
+      ->check(CLI::IsMember({"modal", "bullet"}));
   run->add_flag("--quiet", quiet, "No progress bar and no summary on the terminal");
 
   CLI::App* check = app.add_subcommand("check", "Validate a scene (read, include, check units and ranges, compile) without running it.");
@@ -96,6 +98,10 @@ int main(int argc, char** argv) {
   quakerail::tools::PlotStudyCommand plot_study_command;
   quakerail::tools::add_study_command(app, study_command);
   quakerail::tools::add_plot_study_command(app, plot_study_command);
+
+  // Both solvers on one scene (tools/compare_command.cpp).
+  quakerail::tools::CompareCommand compare_command;
+  quakerail::tools::add_compare_command(app, compare_command);
 
   // Visual outputs of a finished run (tools/visual_commands.cpp).
   quakerail::tools::RenderCommand render_command;
@@ -121,6 +127,20 @@ int main(int argc, char** argv) {
     try {
       if (app.got_subcommand("study")) return quakerail::tools::run_study(study_command);
       return quakerail::tools::run_plot_study(plot_study_command);
+    } catch (const quakerail::InputError& e) {
+      std::cerr << e.what() << "\n";
+      return kExitBadInput;
+    } catch (const std::exception& e) {
+      std::cerr << "quakerail: internal error: " << e.what() << "\n";
+      return kExitSimulationFailed;
+    }
+  }
+
+  if (app.got_subcommand("compare")) {
+    try {
+      std::string command_line;
+      for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
+      return quakerail::tools::run_compare(compare_command, command_line);
     } catch (const quakerail::InputError& e) {
       std::cerr << e.what() << "\n";
       return kExitBadInput;
@@ -182,7 +202,8 @@ int main(int argc, char** argv) {
   }
 
   try {
-    const auto overrides = parse_overrides(sets);
+    auto overrides = parse_overrides(sets);
+    if (!solver_name.empty()) overrides.push_back({"solver.method", solver_name});
     const quakerail::scene::Node scene = quakerail::scene::read_scene(scene_path, overrides);
     const quakerail::solver::Model model = quakerail::solver::compile(scene);
     if (app.got_subcommand("modes")) {
@@ -201,7 +222,7 @@ int main(int argc, char** argv) {
     quakerail::output::RunInfo info;
     for (int i = 0; i < argc; ++i) info.command_line += (i ? " " : "") + std::string(argv[i]);
     info.overrides = sets;
-    info.solver = solver_name;
+    info.solver = model.solver.method;
 
     const bool checkpointing = checkpoint.arguments.checkpoint_every > 0.0 || !resume_dir.empty();
     if (checkpointing && model.solver.method != "modal")

@@ -586,7 +586,13 @@ std::vector<ElementSpec> build_schema() {
   // --- solver and output ---------------------------------------------------
   s.push_back({"solver",
                "Time integration.",
-               {choice("method", "modal", "modal", "Solver: modal (the paper's formulation: Newmark-β with iteration)."),
+               {choice("method", "modal|bullet", "modal",
+                       "Solver: modal (the paper's formulation: Newmark-β with iteration) or bullet (rigid bodies "
+                       "in Bullet with the same force laws; rigid structure only)."),
+                choice("bullet-kinematics", "small-angle|large-rotation", "small-angle",
+                       "Bullet only: suspension and wheel forces through the modal solver's small-angle rows and "
+                       "lever arms (the same model as modal), or on the rotated attachment and contact points "
+                       "(large rotations; adds the geometric stiffness of the static loads)."),
                 positive("duration", dim::time, "10 s", "Simulated time."),
                 quantity("time-step", dim::time, "1e-4 s", "Time step Δt.", 0.0, 0.1, true),
                 positive("tolerance", dim::none, "1e-7", "Convergence tolerance of the iteration (relative change)."),

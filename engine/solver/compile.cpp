@@ -146,6 +146,7 @@ Model compile(const scene::Node& scene) {
   scene::Node solver_storage, output_storage;
   const scene::Node& s = optional_child(scene, "solver", solver_storage);
   m.solver.method = s.text("method");
+  m.solver.bullet_kinematics = s.text("bullet-kinematics");
   m.solver.duration = s.number("duration");
   m.solver.time_step = s.number("time-step");
   m.solver.tolerance = s.number("tolerance");

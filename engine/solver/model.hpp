@@ -41,6 +41,10 @@ struct TrackModel {
 
 struct SolverSettings {
   std::string method = "modal";
+  /// Bullet engine: forces through the modal solver's small-angle rows and
+  /// lever arms, or on the rotated attachment points (large rotations, with the
+  /// preloads' geometric stiffness).
+  std::string bullet_kinematics = "small-angle";
   double duration = 10.0;       ///< s
   double time_step = 1e-4;      ///< s
   double tolerance = 1e-7;      ///< relative change of the iterate

@@ -111,6 +111,7 @@ Simulation::Simulation(const Model& model)
         return NewmarkIntegrator(std::move(s.mass), std::move(s.damping), std::move(s.stiffness),
                                  newmark_settings(model.solver));
       }()) {
+  if (model.solver.method == "bullet") engine_ = make_bullet_engine(model);
   const int n = model.dof_count();
   state_.position = Eigen::VectorXd::Zero(n);
   state_.velocity = Eigen::VectorXd::Zero(n);
@@ -412,7 +413,8 @@ RunResult Simulation::run(const std::function<void(double)>& progress, double un
     }
   };
   if (state_.steps == 0) {
-    integrator_.initial_acceleration(state_.time, state_.position, state_.velocity, state_.acceleration, force);
+    if (engine_) engine_->start(state_, scratch_);
+    else integrator_.initial_acceleration(state_.time, state_.position, state_.velocity, state_.acceleration, force);
     update_events();
     update_body_contact_events();
     record();
@@ -424,8 +426,9 @@ RunResult Simulation::run(const std::function<void(double)>& progress, double un
   while (state_.steps < total_steps) {
     last_good_ = state_;  // equal sizes: copied without allocating
     const double power_before = ground_power(model_, state_.time, state_.velocity);
-    const StepReport report = integrator_.step(state_.time, state_.position, state_.velocity, state_.acceleration,
-                                               force, commit);
+    const StepReport report = engine_ ? engine_->step(state_, scratch_)
+                                      : integrator_.step(state_.time, state_.position, state_.velocity,
+                                                         state_.acceleration, force, commit);
     state_.iterations += report.iterations;
     last_iterations_ = report.iterations;
     state_.max_iterations_in_a_step = std::max(state_.max_iterations_in_a_step, report.iterations);

@@ -11,6 +11,7 @@
 #include "solver/model.hpp"
 #include "solver/newmark.hpp"
 #include "solver/state.hpp"
+#include "solver/step_engine.hpp"
 
 namespace quakerail::solver {
 
@@ -85,6 +86,7 @@ class Simulation {
   State state_;
   Scratch scratch_;
   NewmarkIntegrator integrator_;
+  std::unique_ptr<StepEngine> engine_;  ///< the rigid-body engine (method "bullet"); null: Newmark
   output::TimeHistory history_;
   std::vector<Event> events_;
   long steps_per_sample_ = 1;

@@ -57,8 +57,10 @@ double peak(const qs::Simulation& sim, const std::string& channel) {
 // whole 10 s — a millionth of a millimetre, ten orders of magnitude below the
 // flangeway clearance — which admits round-off but no physical drift (any
 // real asymmetry of the forces would grow to micrometres within the run).
-TEST(VehicleValidation, B3StaticEquilibriumOnUndisturbedTrack) {
-  const Node scene = quakerail::scene::read_scene(kScenes + "/undisturbed.xml");
+namespace {
+
+void check_static_equilibrium(const std::string& method) {
+  const Node scene = quakerail::scene::read_scene(kScenes + "/undisturbed.xml", {{"solver.method", method}});
   const Node& vehicle = *scene.child("vehicle");
   const double car_mass = vehicle.child("carbody")->number("mass") + 2 * vehicle.child("bogie")->number("mass") +
                           4 * vehicle.child("wheelset")->number("mass");
@@ -76,8 +78,8 @@ TEST(VehicleValidation, B3StaticEquilibriumOnUndisturbedTrack) {
   ASSERT_EQ(model.train.wheels.size(), 8u);
   for (const auto& wheel : model.train.wheels) {
     const double got = last_value(sim, wheel.name + ".vertical-force");
-    std::printf("B3 %s: vertical force expected %.2f N, got %.2f N, error %.2e\n", wheel.name.c_str(), expected, got,
-                got / expected - 1.0);
+    std::printf("B3 (%s) %s: vertical force expected %.2f N, got %.2f N, error %.2e\n", method.c_str(), wheel.name.c_str(),
+                expected, got, got / expected - 1.0);
     EXPECT_NEAR(got / expected, 1.0, 1e-3) << wheel.name;
   }
 
@@ -101,8 +103,16 @@ TEST(VehicleValidation, B3StaticEquilibriumOnUndisturbedTrack) {
     }
     EXPECT_LE(p, 1e-9) << wheel.name << ".d_y";
   }
-  std::printf("B3 largest |lateral, roll or yaw| over 10 s: %.3e (%s)\n", worst_lateral, worst_channel.c_str());
+  std::printf("B3 (%s) largest |lateral, roll or yaw| over 10 s: %.3e (%s)\n", method.c_str(), worst_lateral,
+              worst_channel.c_str());
 }
+
+}  // namespace
+
+TEST(VehicleValidation, B3StaticEquilibriumOnUndisturbedTrack) { check_static_equilibrium("modal"); }
+
+// The same with the rigid-body engine (engine/bullet): the same laws on Bullet bodies.
+TEST(VehicleValidation, B3StaticEquilibriumOnUndisturbedTrackBullet) { check_static_equilibrium("bullet"); }
 
 namespace {
 
@@ -131,7 +141,7 @@ struct KlingelRun {
   bool flange_contact = false;
 };
 
-KlingelRun run_klingel(double conicity, double duration) {
+KlingelRun run_klingel(double conicity, double duration, const std::string& method = "modal") {
   const std::vector<Override> overrides = {
       {"vehicle.wheel.profile", "conical"},
       {"vehicle.wheel.conicity", std::to_string(conicity)},
@@ -141,6 +151,7 @@ KlingelRun run_klingel(double conicity, double duration) {
       {"vehicle.primary.spring[2].stiffness", "1 kN/m"},
       {"vehicle.primary.damper[1].damping", "0 N*s/m"},
       {"solver.duration", std::to_string(duration) + " s"},
+      {"solver.method", method},
   };
   const Node scene = quakerail::scene::read_scene_text(kKlingelScene, "klingel.xml", overrides, kScenes);
   const qs::Model model = qs::compile(scene);
@@ -264,18 +275,20 @@ KlingelRun run_klingel(double conicity, double duration) {
 // from the contact table at the 2 mm amplitude (the honest comparison — the
 // contact code uses the profiles), together with the table's r0 and b0; the
 // nominal cone slope's value is printed beside it.
-TEST(VehicleValidation, B1KlingelKinematicWavelength) {
+namespace {
+
+void check_klingel(const std::string& method) {
   struct Case {
     double conicity, reference_wavelength, duration;
   };
   // Durations: about four kinematic periods at 5 m/s.
   const Case cases[] = {{0.05, 15.92, 13.0}, {0.20, 7.96, 7.0}};
   for (const Case& c : cases) {
-    const KlingelRun run = run_klingel(c.conicity, c.duration);
-    std::printf("B1 conicity %.2f: lambda_eq (table, 2 mm) = %.5f, r0 = %.5f m, b0 = %.5f m; Klingel %.3f m "
+    const KlingelRun run = run_klingel(c.conicity, c.duration, method);
+    std::printf("B1 (%s) conicity %.2f: lambda_eq (table, 2 mm) = %.5f, r0 = %.5f m, b0 = %.5f m; Klingel %.3f m "
                 "(nominal cone %.3f m, VALIDATION.md %.2f m); measured %.3f m from %d zero crossings, error %+.2f%%; "
                 "|y| first half-wave %.3f mm, last %.3f mm\n",
-                c.conicity, run.equivalent_conicity, run.r0, run.b0, run.klingel, run.klingel_nominal,
+                method.c_str(), c.conicity, run.equivalent_conicity, run.r0, run.b0, run.klingel, run.klingel_nominal,
                 c.reference_wavelength, run.wavelength, run.crossings, 100 * (run.wavelength / run.klingel - 1),
                 1e3 * run.amplitude_first, 1e3 * run.amplitude_last);
     // The closed form with VALIDATION.md's inputs reproduces its table (to its rounding).
@@ -285,3 +298,10 @@ TEST(VehicleValidation, B1KlingelKinematicWavelength) {
     EXPECT_NEAR(run.wavelength / run.klingel, 1.0, 0.03) << "conicity " << c.conicity;
   }
 }
+
+}  // namespace
+
+TEST(VehicleValidation, B1KlingelKinematicWavelength) { check_klingel("modal"); }
+
+// The same with the rigid-body engine (engine/bullet).
+TEST(VehicleValidation, B1KlingelKinematicWavelengthBullet) { check_klingel("bullet"); }

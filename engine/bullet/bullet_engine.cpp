@@ -1,0 +1,475 @@
+#include "bullet/bullet_engine.hpp"
+
+#include <btBulletDynamicsCommon.h>
+
+#include <cmath>
+#include <vector>
+
+#include "bullet/soft_row.hpp"
+#include "common/error.hpp"
+#include "contact/post_derailment.hpp"
+
+namespace quakerail::bullet {
+
+using solver::Model;
+using solver::Scratch;
+using solver::State;
+using vehicle::Body;
+using vehicle::kLateral;
+using vehicle::kPitch;
+using vehicle::kRoll;
+using vehicle::kVertical;
+using vehicle::kYaw;
+
+namespace {
+
+// Finite-difference steps for the contact laws' tangents: small against the
+// static Hertz approach (≈ 0.1 mm) and against creep velocities (V·1e-6).
+constexpr double kPositionStep = 1e-8;  // m
+constexpr double kRateStep = 1e-5;      // m/s
+
+btVector3 bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
+
+/// J·M⁻¹·Jᵀ of a row along `direction` at `arm` from a body's centre of mass.
+double row_inverse_mass(const btRigidBody& rb, const btVector3& direction, const btVector3& arm) {
+  const btVector3 angular = arm.cross(direction);
+  return rb.getInvMass() * direction.dot(direction * rb.getLinearFactor()) +
+         angular.dot((rb.getInvInertiaTensorWorld() * angular) * rb.getAngularFactor());
+}
+
+/// A wheel against its rail: rows along the track's y and z at the wheel's
+/// reference point R carrying the contact law's lateral and vertical force.
+class WheelRailConstraint : public btTypedConstraint {
+ public:
+  explicit WheelRailConstraint(btRigidBody& wheelset) : btTypedConstraint(D6_CONSTRAINT_TYPE, wheelset) {
+    setUserConstraintType(kSoftRowConstraintType);
+  }
+  struct Row {
+    btVector3 direction{0, 0, 0};
+    SoftRow soft;
+    double lower = -SIMD_INFINITY, upper = SIMD_INFINITY;  // impulse bounds
+  };
+  btVector3 arm{0, 0, 0};  // R from the wheelset's centre of mass (world axes)
+  Row rows[2];
+  int row_count = 0;
+
+  void getInfo1(btConstraintInfo1* info) override {
+    info->m_numConstraintRows = row_count;
+    info->nub = 0;
+  }
+  void getInfo2(btConstraintInfo2* info) override {
+    for (int r = 0; r < row_count; ++r) {
+      const Row& row = rows[r];
+      const int s = r * info->rowskip;
+      const btVector3 angular = arm.cross(row.direction);
+      for (int i = 0; i < 3; ++i) {
+        info->m_J1linearAxis[s + i] = row.direction[i];
+        info->m_J1angularAxis[s + i] = angular[i];
+      }
+      info->m_constraintError[s] = row.soft.target_velocity;
+      info->cfm[s] = row.soft.compliance;
+      info->m_lowerLimit[s] = row.lower;
+      info->m_upperLimit[s] = row.upper;
+    }
+  }
+  void setParam(int, btScalar, int) override {}
+  btScalar getParam(int, int) const override { return 0; }
+};
+
+}  // namespace
+
+struct BulletEngine::Impl {
+  const Model& model;
+  btDefaultCollisionConfiguration collision_configuration;
+  btCollisionDispatcher dispatcher{&collision_configuration};
+  btDbvtBroadphase broadphase;
+  SoftRowSolver solver;
+  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &collision_configuration};
+  btEmptyShape shape;  // contact comes from the laws, not from collision detection
+  std::vector<std::unique_ptr<btRigidBody>> bodies;
+  std::vector<btVector3> nominal;  // nominal centre of mass per body (world)
+  std::vector<std::unique_ptr<WheelRailConstraint>> wheel_constraints;
+  std::vector<solver::WheelMode> prepared_modes;
+  Eigen::VectorXd generalised_load;  // small-angle suspension and car body – structure contact
+  bool small_angle = false;
+  Eigen::VectorXd previous_velocity;
+  bool prepared = false;
+
+  explicit Impl(const Model& m) : model(m) {}
+
+  /// Generalised coordinates of one body from its Bullet pose (small-angle
+  /// slots: y, z, roll, pitch, yaw; Z-Y-X angles; rates from ω).
+  void read_body(size_t b, Eigen::VectorXd& x, Eigen::VectorXd& v) const {
+    const Body& body = model.train.bodies[b];
+    const btRigidBody& rb = *bodies[b];
+    const btVector3 p = rb.getCenterOfMassPosition() - nominal[b];
+    btScalar yaw, pitch, roll;
+    rb.getWorldTransform().getBasis().getEulerZYX(yaw, pitch, roll);
+    const btVector3 lv = rb.getLinearVelocity(), w = rb.getAngularVelocity();
+    const double pos[5] = {p.y(), p.z(), roll, pitch, yaw}, vel[5] = {lv.y(), lv.z(), w.x(), w.y(), w.z()};
+    for (int s = 0; s < vehicle::kSlots; ++s)
+      if (body.dof[s] >= 0) {
+        x[body.dof[s]] = pos[s];
+        v[body.dof[s]] = vel[s];
+      }
+  }
+
+  void write_body(size_t b, const Eigen::VectorXd& x, const Eigen::VectorXd& v) {
+    const Body& body = model.train.bodies[b];
+    double pos[5] = {0, 0, 0, 0, 0}, vel[5] = {0, 0, 0, 0, 0};
+    for (int s = 0; s < vehicle::kSlots; ++s)
+      if (body.dof[s] >= 0) {
+        pos[s] = x[body.dof[s]];
+        vel[s] = v[body.dof[s]];
+      }
+    btMatrix3x3 basis;
+    basis.setEulerZYX(pos[2], pos[3], pos[4]);
+    btRigidBody& rb = *bodies[b];
+    rb.setCenterOfMassTransform(btTransform(basis, nominal[b] + btVector3(0, pos[0], pos[1])));
+    rb.setLinearVelocity(btVector3(0, vel[0], vel[1]));
+    rb.setAngularVelocity(btVector3(vel[2], vel[3], vel[4]));
+  }
+
+  /// Velocity of a point fixed on a body (world).
+  static btVector3 point_velocity(const btRigidBody& rb, const btVector3& point) {
+    return rb.getLinearVelocity() + rb.getAngularVelocity().cross(point - rb.getCenterOfMassPosition());
+  }
+
+  void apply_force(btRigidBody& rb, const btVector3& force, const btVector3& point) {
+    rb.applyCentralForce(force);
+    rb.applyTorque((point - rb.getCenterOfMassPosition()).cross(force));
+  }
+
+  /// Kinematics of wheel w against its rail from the wheelset's pose.
+  void wheel_kinematics(size_t w, double time, contact::WheelRailKinematics& k, btVector3& arm) const {
+    const vehicle::TrainModel& train = model.train;
+    const vehicle::Wheel& wheel = train.wheels[w];
+    const btRigidBody& rb = *bodies[wheel.body];
+    const int s = wheel.side;
+    const double r0 = train.wheel_radius, b0 = train.half_spacing, V = train.speed;
+    const btVector3 local(0, s * b0, -r0);
+    arm = rb.getWorldTransform().getBasis() * local;
+    const btVector3 point = rb.getCenterOfMassPosition() + arm;
+    const btVector3 u = point - (nominal[wheel.body] + local);
+    const btVector3 rate = point_velocity(rb, point);
+    const double track_x = train.track_position(train.bodies[wheel.body], time);
+    double ey, ey_slope, ez, ez_slope;
+    solver::TrackModel::irregularity(model.track.lateral, track_x, &ey, &ey_slope);
+    solver::TrackModel::irregularity(model.track.vertical, track_x, &ez, &ez_slope);
+    btScalar yaw, pitch, roll;
+    rb.getWorldTransform().getBasis().getEulerZYX(yaw, pitch, roll);
+    k.d_y = s * (u.y() - ey);
+    k.d_y_rate = s * (rate.y() - V * ey_slope);
+    k.d_z = u.z() - ez - wheel.static_approach;
+    k.d_z_rate = rate.z() - V * ez_slope;
+    k.roll = s * roll;
+    k.roll_rate = s * rb.getAngularVelocity().x();
+    k.yaw = yaw;
+    k.yaw_rate = rb.getAngularVelocity().z();
+    k.speed = V;
+    k.spin = V / r0;
+    k.half_spacing = b0;
+    k.side = s;
+  }
+
+  void contact_law(solver::WheelMode mode, const contact::WheelRailKinematics& k, contact::WheelRailForces& f) const {
+    f = contact::WheelRailForces{};
+    if (mode == solver::WheelMode::OnRail) model.track.wheel_rail->evaluate(k, f);
+    else model.track.post_derailment->evaluate(k, f);
+  }
+
+  /// Forces at time t for the next step, from the bodies' current poses:
+  /// applied to the bodies and set on the wheel constraints; scratch gets the
+  /// force results (for events and recording).
+  void prepare(double time, const State& state, Scratch& scratch) {
+    const vehicle::TrainModel& train = model.train;
+    const double dt = model.solver.time_step;
+    for (auto& rb : bodies) rb->clearForces();
+
+    // Gravity and the ground's inertial load.
+    const double ag_y = model.ground.lateral(time), ag_z = model.ground.vertical(time);
+    scratch.ground_lateral = ag_y;
+    scratch.ground_vertical = ag_z;
+    for (size_t b = 0; b < bodies.size(); ++b) {
+      const Body& body = train.bodies[b];
+      const double weight = -train.gravity_load[body.dof[kVertical]];
+      bodies[b]->applyCentralForce(btVector3(0, -body.mass * ag_y, -weight - body.mass * ag_z));
+    }
+
+    generalised_load.setZero();
+    // Suspension. Small-angle: the modal solver's linear rows on the generalised
+    // coordinates (forces along the track axes at the nominal arms).
+    if (small_angle)
+      for (const vehicle::ForceElement& e : train.elements) {
+        double deformation = 0.0, rate = 0.0;
+        for (int i = 0; i < e.row_size; ++i) {
+          deformation += e.row[i].coefficient * state.position[e.row[i].dof];
+          rate += e.row[i].coefficient * state.velocity[e.row[i].dof];
+        }
+        double* trial = e.history >= 0 ? &scratch.history_trial[e.history] : nullptr;
+        const double history = e.history >= 0 ? state.element_history[e.history] : 0.0;
+        const double f = vehicle::evaluate_law(e.law, deformation, rate, history, dt, trial) + e.preload;
+        for (int i = 0; i < e.row_size; ++i) generalised_load[e.row[i].dof] -= e.row[i].coefficient * f;
+      }
+    // Large rotations: deformation of the attachment points along the lower body's axis.
+    for (const vehicle::ForceElement& e : train.elements) {
+      if (small_angle) break;
+      btRigidBody& up = *bodies[e.upper_body];
+      btRigidBody& lo = *bodies[e.lower_body];
+      const btMatrix3x3& basis = lo.getWorldTransform().getBasis();
+      double deformation, rate;
+      btVector3 axis;
+      btVector3 pu, pl;
+      if (e.direction == 'r') {
+        btScalar yu, pu_, ru, yl, pl_, rl;
+        up.getWorldTransform().getBasis().getEulerZYX(yu, pu_, ru);
+        basis.getEulerZYX(yl, pl_, rl);
+        axis = basis.getColumn(0);
+        deformation = ru - rl;
+        rate = (up.getAngularVelocity() - lo.getAngularVelocity()).dot(axis);
+      } else {
+        axis = basis.getColumn(e.direction == 'x' ? 0 : e.direction == 'y' ? 1 : 2);
+        pu = up.getWorldTransform() * bt(e.upper_arm);
+        pl = lo.getWorldTransform() * bt(e.lower_arm);
+        const btVector3 gap = pu - pl;
+        deformation = axis.dot(gap);
+        rate = axis.dot(point_velocity(up, pu) - point_velocity(lo, pl)) + lo.getAngularVelocity().cross(axis).dot(gap);
+      }
+      double* trial = e.history >= 0 ? &scratch.history_trial[e.history] : nullptr;
+      const double history = e.history >= 0 ? state.element_history[e.history] : 0.0;
+      const double f = vehicle::evaluate_law(e.law, deformation, rate, history, dt, trial) + e.preload;
+      if (e.direction == 'r') {
+        up.applyTorque(-f * axis);
+        lo.applyTorque(f * axis);
+      } else {
+        apply_force(up, -f * axis, pu);
+        apply_force(lo, f * axis, pl);
+      }
+    }
+
+    // Gyroscopic moments of the spinning wheelsets (spin prescribed, so not in Bullet's ω).
+    for (size_t b = 0; b < bodies.size(); ++b) {
+      const double h = train.spin_momentum[b];
+      if (h == 0.0) continue;
+      const btVector3 w = bodies[b]->getAngularVelocity();
+      bodies[b]->applyTorque(btVector3(h * w.z(), 0, -h * w.x()));
+    }
+
+    // Wheel–rail or post-derailment contact: the law, its tangent along the rows.
+    for (size_t w = 0; w < train.wheels.size(); ++w) {
+      const vehicle::Wheel& wheel = train.wheels[w];
+      const int s = wheel.side;
+      const solver::WheelMode mode = state.wheels[w].mode;
+      prepared_modes[w] = mode;
+      solver::WheelResult& out = scratch.wheels[w];
+      contact::WheelRailKinematics& k = out.kinematics;
+      btVector3 arm;
+      wheel_kinematics(w, time, k, arm);
+      contact::WheelRailForces& f = out.forces;
+      contact_law(mode, k, f);
+
+      // Tangents by finite differences of the same law (restoring positive).
+      contact::WheelRailForces p;
+      contact::WheelRailKinematics kp = k;
+      double kzz = 0, czz = 0, kyy = 0, cyy = 0;
+      if (f.in_contact) {
+        kp.d_z = k.d_z + kPositionStep;
+        contact_law(mode, kp, p);
+        kzz = -(p.vertical - f.vertical) / kPositionStep;
+        kp = k;
+        kp.d_z_rate = k.d_z_rate + kRateStep;
+        contact_law(mode, kp, p);
+        czz = -(p.vertical - f.vertical) / kRateStep;
+        kp = k;
+        kp.d_y = k.d_y + kPositionStep;
+        contact_law(mode, kp, p);
+        kyy = -(p.lateral - f.lateral) / kPositionStep;
+        kp = k;
+        kp.d_y_rate = k.d_y_rate + kRateStep;
+        contact_law(mode, kp, p);
+        cyy = -(p.lateral - f.lateral) / kRateStep;
+      }
+
+      btRigidBody& rb = *bodies[wheel.body];
+      // Small-angle: the law's forces act at R's nominal arm, as in the modal solver.
+      if (small_angle) arm = btVector3(0, s * train.half_spacing, -train.wheel_radius);
+      const btVector3 point = rb.getCenterOfMassPosition() + arm;
+      const btVector3 rate = point_velocity(rb, point);
+      WheelRailConstraint& c = *wheel_constraints[w];
+      c.arm = arm;
+      c.row_count = 0;
+      const double fy = s * f.lateral, fz = f.vertical;
+      const btVector3 ey(0, 1, 0), ez(0, 0, 1);
+      const SoftRow ry = soft_row(fy, kyy, cyy, rate.y(), dt, implicitness(kyy, cyy, dt, row_inverse_mass(rb, ey, arm)));
+      const SoftRow rz = soft_row(fz, kzz, czz, rate.z(), dt, implicitness(kzz, czz, dt, row_inverse_mass(rb, ez, arm)));
+      if (rz.active) c.rows[c.row_count++] = {btVector3(0, 0, 1), rz, 0.0, SIMD_INFINITY};  // no adhesion
+      else apply_force(rb, btVector3(0, 0, fz), point);
+      if (ry.active) c.rows[c.row_count++] = {btVector3(0, 1, 0), ry, -SIMD_INFINITY, SIMD_INFINITY};
+      else apply_force(rb, btVector3(0, fy, 0), point);
+      // The rest of the law: longitudinal creep at R and the moments about R.
+      apply_force(rb, btVector3(f.longitudinal, 0, 0), point);
+      rb.applyTorque(btVector3(s * f.roll_moment, 0, f.yaw_moment));
+
+      out.on_track_structure = mode != solver::WheelMode::OnRail && f.in_contact;
+      out.lift = std::max(0.0, -f.vertical_approach);
+      const double P = f.rail_vertical_force;
+      out.unloading_ratio = (wheel.static_load - P) / wheel.static_load;
+      out.derailment_coefficient = P > 1e-3 * wheel.static_load ? f.rail_lateral_force / P : 0.0;
+    }
+
+    // Car body – structure contact through the same FCL code (generalised
+    // forces on the car body's DOF: force at the CG and moments).
+    if (model.body_contact)
+      bodycontact::add_body_contact_forces(*model.body_contact, train, time, state.position, state.velocity,
+                                           scratch.body_contact, generalised_load);
+    for (size_t b = 0; b < bodies.size(); ++b) {
+      const Body& body = train.bodies[b];
+      const auto q = [&](int slot) { return body.dof[slot] >= 0 ? generalised_load[body.dof[slot]] : 0.0; };
+      bodies[b]->applyCentralForce(btVector3(0, q(kLateral), q(kVertical)));
+      bodies[b]->applyTorque(btVector3(q(kRoll), q(kPitch), q(kYaw)));
+    }
+    prepared = true;
+  }
+
+  bool modes_changed(const State& state) const {
+    for (size_t w = 0; w < prepared_modes.size(); ++w)
+      if (prepared_modes[w] != state.wheels[w].mode) return true;
+    return false;
+  }
+
+  /// Wheel spin is prescribed: a wheelset's pitch is its spin angle, which the
+  /// laws never see. Bullet's angular factor zeroes pitch torques but not the
+  /// pitch rate that a yawed inertia tensor makes of a roll torque, so the
+  /// pitch is removed after every step (else the contact point would turn away
+  /// from the rail with it).
+  void project_wheelsets() {
+    for (size_t b = 0; b < bodies.size(); ++b) {
+      if (model.train.bodies[b].kind != vehicle::BodyKind::Wheelset) continue;
+      btRigidBody& rb = *bodies[b];
+      btScalar yaw, pitch, roll;
+      rb.getWorldTransform().getBasis().getEulerZYX(yaw, pitch, roll);
+      btMatrix3x3 basis;
+      basis.setEulerZYX(roll, 0.0, yaw);
+      rb.setCenterOfMassTransform(btTransform(basis, rb.getCenterOfMassPosition()));
+      const btVector3 w = rb.getAngularVelocity();
+      rb.setAngularVelocity(btVector3(w.x(), 0.0, w.z()));
+    }
+  }
+
+  void read_state(State& state) const {
+    for (size_t b = 0; b < bodies.size(); ++b) read_body(b, state.position, state.velocity);
+  }
+};
+
+BulletEngine::BulletEngine(const Model& model) : impl_(std::make_unique<Impl>(model)) {
+  Impl& m = *impl_;
+  if (model.structure)
+    throw InputError({model.scene_file, 0},
+                     "the bullet solver does not couple a flexible structure yet: expected a rigid structure or "
+                     "<solver method=\"modal\">");
+  const vehicle::TrainModel& train = model.train;
+  m.world.setGravity(btVector3(0, 0, 0));  // weight applied per body, as in the modal solver
+  btContactSolverInfo& info = m.world.getSolverInfo();
+  info.m_numIterations = kSolverIterations;
+  info.m_damping = 1.0;  // the soft-row mapping assumes Bullet's full velocity error
+  info.m_leastSquaresResidualThreshold = 0.0;
+  info.m_solverMode &= ~SOLVER_RANDMIZE_ORDER;  // deterministic
+  for (size_t b = 0; b < train.bodies.size(); ++b) {
+    const Body& body = train.bodies[b];
+    const btVector3 inertia(body.ixx, body.iyy, body.izz);
+    btRigidBody::btRigidBodyConstructionInfo ci(body.mass, nullptr, &m.shape, inertia);
+    ci.m_linearDamping = ci.m_angularDamping = 0.0;
+    auto rb = std::make_unique<btRigidBody>(ci);
+    const btVector3 p(train.car_start[body.car] + body.x_offset - train.car_start[0], 0.0, body.cg_height);
+    m.nominal.push_back(p);
+    rb->setCenterOfMassTransform(btTransform(btMatrix3x3::getIdentity(), p));
+    rb->setActivationState(DISABLE_DEACTIVATION);
+    rb->setLinearFactor(btVector3(0, 1, 1));  // forward motion prescribed
+    if (body.kind == vehicle::BodyKind::Wheelset) rb->setAngularFactor(btVector3(1, 0, 1));  // spin prescribed
+    m.world.addRigidBody(rb.get(), 0, 0);  // no collision pairs
+    m.bodies.push_back(std::move(rb));
+  }
+  for (const vehicle::Wheel& wheel : train.wheels) {
+    auto c = std::make_unique<WheelRailConstraint>(*m.bodies[wheel.body]);
+    m.world.addConstraint(c.get(), true);
+    m.wheel_constraints.push_back(std::move(c));
+  }
+  m.prepared_modes.assign(train.wheels.size(), solver::WheelMode::OnRail);
+  m.generalised_load = Eigen::VectorXd::Zero(model.dof_count());
+  m.small_angle = model.solver.bullet_kinematics != "large-rotation";
+  m.previous_velocity = Eigen::VectorXd::Zero(model.dof_count());
+}
+
+BulletEngine::~BulletEngine() {
+  Impl& m = *impl_;
+  for (auto& c : m.wheel_constraints) m.world.removeConstraint(c.get());
+  for (auto& rb : m.bodies) m.world.removeRigidBody(rb.get());
+}
+
+void BulletEngine::start(State& state, Scratch& scratch) {
+  Impl& m = *impl_;
+  if (state.position.size() != m.model.train.dof_count)
+    throw InputError({m.model.scene_file, 0}, "the bullet solver runs the train's DOF only");
+  for (size_t b = 0; b < m.bodies.size(); ++b) m.write_body(b, state.position, state.velocity);
+  m.prepare(state.time, state, scratch);
+  // Acceleration at the start: the applied forces over the masses (constraint rows
+  // carry the contact force, which the rows' target reproduces at rest).
+  state.acceleration.setZero();
+}
+
+void BulletEngine::generalised_force(const State& state, Scratch& scratch, Eigen::VectorXd& out) {
+  Impl& m = *impl_;
+  for (size_t b = 0; b < m.bodies.size(); ++b) m.write_body(b, state.position, state.velocity);
+  m.prepare(state.time, state, scratch);
+  out = Eigen::VectorXd::Zero(m.model.train.dof_count);
+  std::vector<btVector3> force(m.bodies.size()), torque(m.bodies.size());
+  for (size_t b = 0; b < m.bodies.size(); ++b) {
+    force[b] = m.bodies[b]->getTotalForce();
+    torque[b] = m.bodies[b]->getTotalTorque();
+  }
+  for (size_t w = 0; w < m.wheel_constraints.size(); ++w) {
+    const WheelRailConstraint& c = *m.wheel_constraints[w];
+    const int b = m.model.train.wheels[w].body;
+    const int s = m.model.train.wheels[w].side;
+    const contact::WheelRailForces& f = scratch.wheels[w].forces;
+    for (int r = 0; r < c.row_count; ++r) {
+      const btVector3 F = c.rows[r].direction * (c.rows[r].direction.z() != 0 ? f.vertical : s * f.lateral);
+      force[b] += F;
+      torque[b] += c.arm.cross(F);
+    }
+  }
+  for (size_t b = 0; b < m.bodies.size(); ++b) {
+    const Body& body = m.model.train.bodies[b];
+    const double q[5] = {force[b].y(), force[b].z(), torque[b].x(), torque[b].y(), torque[b].z()};
+    for (int s = 0; s < vehicle::kSlots; ++s)
+      if (body.dof[s] >= 0) out[body.dof[s]] = q[s];
+  }
+}
+
+solver::StepReport BulletEngine::step(State& state, Scratch& scratch) {
+  Impl& m = *impl_;
+  const double dt = m.model.solver.time_step;
+  if (!m.prepared || m.modes_changed(state)) m.prepare(state.time, state, scratch);
+  m.previous_velocity = state.velocity;
+  m.world.stepSimulation(dt, 0);  // one internal step of exactly dt
+  m.prepared = false;
+  m.project_wheelsets();
+  state.time += dt;
+  m.read_state(state);
+  state.acceleration = (state.velocity - m.previous_velocity) / dt;
+  state.element_history = scratch.history_trial;
+  solver::StepReport report;
+  report.iterations = kSolverIterations;
+  report.finite = state.position.allFinite() && state.velocity.allFinite();
+  report.converged = report.finite;
+  if (report.finite) m.prepare(state.time, state, scratch);
+  return report;
+}
+
+}  // namespace quakerail::bullet
+
+namespace quakerail::solver {
+std::unique_ptr<StepEngine> make_bullet_engine(const Model& model) {
+  return std::make_unique<bullet::BulletEngine>(model);
+}
+}  // namespace quakerail::solver

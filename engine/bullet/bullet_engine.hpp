@@ -1,0 +1,49 @@
+#pragma once
+// The rigid-body engine (DESIGN.md "The shape of the system"): one Bullet
+// rigid body per car body, bogie and wheelset, in the ground frame carried by
+// the train's forward motion (the ground's acceleration acts as an inertial
+// load, as in the modal solver). Forward motion and wheel spin are prescribed:
+// the bodies cannot translate along the track and a wheelset cannot pitch;
+// its spin enters the creep laws and the gyroscopic moments.
+//
+// Forces, all from the solver-independent laws:
+//  - wheel–rail (or post-derailment) contact: one WheelRailConstraint per wheel
+//    whose lateral and vertical rows at the wheel's reference point carry the
+//    law's force with its tangent stiffness and damping (soft rows,
+//    bullet/soft_row.hpp); the law's remaining moments as torques;
+//  - suspension: the vehicle force laws, applied once per step.
+// <solver bullet-kinematics="small-angle"> (default) applies suspension and
+// wheel forces through the modal solver's small-angle rows and lever arms: the
+// same model, another integrator. "large-rotation" takes the rotated
+// attachment and contact points, so the static loads add their geometric
+// (P-δ) stiffness, which the small-angle rows leave out;
+//  - gravity, ground inertia, gyroscopic moments, car body – structure contact.
+// One internal step per time step, a fixed number of solver iterations:
+// deterministic.
+#include <memory>
+
+#include "solver/step_engine.hpp"
+
+namespace quakerail::bullet {
+
+class BulletEngine final : public solver::StepEngine {
+ public:
+  explicit BulletEngine(const solver::Model& model);
+  ~BulletEngine() override;
+  void start(solver::State& state, solver::Scratch& scratch) override;
+  solver::StepReport step(solver::State& state, solver::Scratch& scratch) override;
+  /// The generalised force the engine applies at a state (x, v in the modal
+  /// solver's coordinates): forces and torques on the bodies plus the wheel
+  /// rows' forces at the start of the step, per DOF (force at the CG, moments
+  /// about the track axes). For checking that both solvers load the same
+  /// state alike; sets the bodies to that state.
+  void generalised_force(const solver::State& state, solver::Scratch& scratch, Eigen::VectorXd& out);
+  /// Solver iterations per step (Bullet's Gauss–Seidel sweeps).
+  static constexpr int kSolverIterations = 20;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace quakerail::bullet

@@ -1,0 +1,130 @@
+#include "compare/comparison.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "output/run_directory.hpp"
+
+namespace quakerail::compare {
+namespace {
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+double first_time(const std::vector<solver::Event>& events, const std::string& kind) {
+  for (const auto& e : events)
+    if (e.kind == kind) return e.time;
+  return -1.0;
+}
+
+}  // namespace
+
+Comparison compare_runs(const solver::Simulation& a, const solver::Simulation& b, const std::string& name_a,
+                        const std::string& name_b) {
+  Comparison c;
+  c.name_a = name_a;
+  c.name_b = name_b;
+  const output::TimeHistory& ha = a.history();
+  const output::TimeHistory& hb = b.history();
+  const int ta = ha.channel_index("time"), tb = hb.channel_index("time");
+  const size_t rows = std::min(ha.rows(), hb.rows());
+  if (const solver::Event* d = output::first_derailment(a.events())) c.derailment_a = d->time;
+  if (const solver::Event* d = output::first_derailment(b.events())) c.derailment_b = d->time;
+  c.window_end = rows ? std::min(ha.value(rows - 1, ta), hb.value(rows - 1, tb)) : 0.0;
+  for (double d : {c.derailment_a, c.derailment_b})
+    if (d >= 0.0) c.window_end = std::min(c.window_end, d);
+
+  for (int ca = 0; ca < static_cast<int>(ha.channels().size()); ++ca) {
+    const output::Channel& channel = ha.channels()[ca];
+    const bool body_dof = channel.name.find(".carbody.") != std::string::npos ||
+                          channel.name.find(".bogie") != std::string::npos ||
+                          channel.name.find(".wheelset") != std::string::npos;
+    const bool wanted = body_dof && (channel.name.rfind('.') != std::string::npos) &&
+                        (ends_with(channel.name, ".y") || ends_with(channel.name, ".z") ||
+                         ends_with(channel.name, ".roll") || ends_with(channel.name, ".pitch") ||
+                         ends_with(channel.name, ".yaw") || ends_with(channel.name, ".d_y"));
+    if (!wanted) continue;
+    const int cb = hb.channel_index(channel.name);
+    if (cb < 0) continue;
+    ChannelDifference d;
+    d.channel = channel.name;
+    d.unit = channel.unit;
+    double sum = 0.0, lo = 0.0, hi = 0.0;
+    long n = 0;
+    for (size_t r = 0; r < rows; ++r) {
+      if (ha.value(r, ta) > c.window_end + 1e-12) break;
+      const double va = ha.value(r, ca), diff = hb.value(r, cb) - va;
+      if (n == 0) lo = hi = va;
+      lo = std::min(lo, va);
+      hi = std::max(hi, va);
+      sum += diff * diff;
+      d.peak_difference = std::max(d.peak_difference, std::abs(diff));
+      ++n;
+    }
+    d.rms_difference = n ? std::sqrt(sum / n) : 0.0;
+    d.range = hi - lo;
+    d.nrms = d.range > kStill ? d.rms_difference / d.range : -1.0;
+    c.channels.push_back(d);
+  }
+  for (const char* kind : {"flange-contact", "wheel-lift", "derailment", "touch-down", "body-contact",
+                           "body-contact-peak"})
+    c.events.push_back({kind, first_time(a.events(), kind), first_time(b.events(), kind)});
+  return c;
+}
+
+double worst_nrms(const Comparison& c, const std::string& suffix) {
+  double worst = -1.0;
+  for (const auto& d : c.channels)
+    if (ends_with(d.channel, suffix)) worst = std::max(worst, d.nrms);
+  return worst;
+}
+
+std::string comparison_json(const Comparison& c) {
+  nlohmann::ordered_json j;
+  j["reference"] = c.name_a;
+  j["compared"] = c.name_b;
+  j["window_end_s"] = c.window_end;
+  j["window"] = "from 0 s to the first derailment in either run (else the end of the run)";
+  auto time_or_null = [](double t) { return t >= 0.0 ? nlohmann::ordered_json(t) : nlohmann::ordered_json(); };
+  j["first_derailment_s"] = {{c.name_a, time_or_null(c.derailment_a)}, {c.name_b, time_or_null(c.derailment_b)}};
+  j["derailment_time_difference_s"] =
+      c.derailment_a >= 0 && c.derailment_b >= 0 ? nlohmann::ordered_json(c.derailment_b - c.derailment_a)
+                                                 : nlohmann::ordered_json();
+  j["worst_nrms"] = {{"lateral", worst_nrms(c, ".y")}, {"vertical", worst_nrms(c, ".z")},
+                     {"roll", worst_nrms(c, ".roll")}, {"yaw", worst_nrms(c, ".yaw")}};
+  nlohmann::ordered_json events = nlohmann::ordered_json::array();
+  for (const auto& e : c.events)
+    events.push_back({{"kind", e.kind},
+                      {c.name_a, time_or_null(e.time_a)},
+                      {c.name_b, time_or_null(e.time_b)},
+                      {"difference_s", e.time_a >= 0 && e.time_b >= 0 ? nlohmann::ordered_json(e.time_b - e.time_a)
+                                                                      : nlohmann::ordered_json()}});
+  j["first_events"] = events;
+  nlohmann::ordered_json channels = nlohmann::ordered_json::array();
+  for (const auto& d : c.channels)
+    channels.push_back({{"channel", d.channel},
+                        {"unit", d.unit},
+                        {"nrms", d.nrms >= 0 ? nlohmann::ordered_json(d.nrms) : nlohmann::ordered_json()},
+                        {"rms_difference", d.rms_difference},
+                        {"peak_difference", d.peak_difference},
+                        {"reference_range", d.range}});
+  j["channels"] = channels;
+  return j.dump(2) + "\n";
+}
+
+std::string comparison_csv(const Comparison& c) {
+  std::ostringstream s;
+  s.precision(9);
+  s << "channel,unit,nrms,rms_difference,peak_difference,reference_range\n";
+  for (const auto& d : c.channels) {
+    s << d.channel << "," << d.unit << ",";
+    if (d.nrms >= 0) s << d.nrms;
+    s << "," << d.rms_difference << "," << d.peak_difference << "," << d.range << "\n";
+  }
+  return s.str();
+}
+
+}  // namespace quakerail::compare

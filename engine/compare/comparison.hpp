@@ -1,0 +1,48 @@
+#pragma once
+// Two runs of one scene side by side (`quakerail compare`): per channel the
+// normalised RMS and peak differences before the first derailment, and the
+// first time of each kind of event in both.
+#include <string>
+#include <vector>
+
+#include "solver/simulation.hpp"
+
+namespace quakerail::compare {
+
+struct ChannelDifference {
+  std::string channel, unit;
+  double rms_difference = 0.0;   ///< RMS of (b − a) over the window
+  double peak_difference = 0.0;  ///< max |b − a| over the window
+  double range = 0.0;            ///< peak-to-peak of the reference (a) over the window
+  /// rms_difference / range; negative when the reference does not move (range below `still`).
+  double nrms = -1.0;
+};
+
+struct EventTimes {
+  std::string kind;
+  double time_a = -1.0, time_b = -1.0;  ///< first occurrence, −1: none
+};
+
+struct Comparison {
+  std::string name_a, name_b;
+  double window_end = 0.0;         ///< s: the first derailment in either run, else the end of the shorter run
+  double derailment_a = -1.0, derailment_b = -1.0;  ///< first derailment (s), −1: none
+  std::vector<ChannelDifference> channels;
+  std::vector<EventTimes> events;
+};
+
+/// Channels whose reference moves less than this (m or rad, peak to peak) get no NRMS.
+inline constexpr double kStill = 1e-6;
+
+/// Compares the recorded body DOF and wheel d_y channels of b against the
+/// reference a (same scene, same output rate).
+Comparison compare_runs(const solver::Simulation& a, const solver::Simulation& b, const std::string& name_a,
+                        const std::string& name_b);
+
+std::string comparison_json(const Comparison& c);
+/// One row per channel: channel, unit, nrms, rms, peak, range.
+std::string comparison_csv(const Comparison& c);
+/// Worst NRMS among channels whose name ends with `suffix` (e.g. ".y", ".z"); −1 if none.
+double worst_nrms(const Comparison& c, const std::string& suffix);
+
+}  // namespace quakerail::compare

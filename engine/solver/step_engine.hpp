@@ -1,0 +1,28 @@
+#pragma once
+// The seam between the time loop (simulation.cpp: events, checks, recording)
+// and a solver that is not the Newmark integrator: the rigid-body engine
+// advances the State by one step and leaves the force results in Scratch.
+#include <memory>
+
+#include "solver/forces.hpp"
+#include "solver/model.hpp"
+#include "solver/newmark.hpp"
+#include "solver/state.hpp"
+
+namespace quakerail::solver {
+
+class StepEngine {
+ public:
+  virtual ~StepEngine() = default;
+  /// Takes the state at its time (positions and velocities as set), fills
+  /// state.acceleration and the force results in scratch (for events and the first sample).
+  virtual void start(State& state, Scratch& scratch) = 0;
+  /// Advances the state by the model's time step; scratch then holds the
+  /// force results at the new state. Commits the force laws' history.
+  virtual StepReport step(State& state, Scratch& scratch) = 0;
+};
+
+/// The Bullet rigid-body engine (engine/bullet); throws InputError for scenes it cannot run.
+std::unique_ptr<StepEngine> make_bullet_engine(const Model& model);
+
+}  // namespace quakerail::solver

@@ -1,0 +1,72 @@
+// Real-time factor of both solvers (modal: Newmark with iteration; bullet:
+// the rigid-body engine) on the paper-excitation scene with one car and with
+// an eight-car train, same machine, same process. Δt = 1e-4 s, one core;
+// scene read and compiled outside the timed region.
+//
+//   build/tests/quakerail_bench --benchmark_filter=Solver
+#include <benchmark/benchmark.h>
+
+#include <ctime>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "scene/document.hpp"
+#include "solver/model.hpp"
+#include "solver/simulation.hpp"
+
+namespace qs = quakerail::solver;
+
+namespace {
+
+std::string scene_text(int cars) {
+  std::ifstream in(std::string(QUAKERAIL_SOURCE_DIR) + "/scenes/paper-excitation-stiff.xml");
+  std::stringstream s;
+  s << in.rdbuf();
+  std::string text = s.str();
+  std::string train;
+  for (int c = 0; c < cars; ++c) train += "<car/>";
+  const auto at = text.find("<car/>");
+  if (at != std::string::npos) text.replace(at, 6, train);
+  return text;
+}
+
+void run_solver(benchmark::State& state, const std::string& method, int cars) {
+  const double duration = static_cast<double>(state.range(0));
+  const quakerail::scene::Node scene = quakerail::scene::read_scene_text(
+      scene_text(cars), "paper-excitation-stiff.xml",
+      {{"solver.duration", std::to_string(duration) + " s"}, {"solver.time-step", "1e-4 s"}, {"solver.method", method}},
+      std::string(QUAKERAIL_SOURCE_DIR) + "/scenes");
+  const qs::Model model = qs::compile(scene);
+  double simulated = 0.0, wall = 0.0, cpu = 0.0;
+  for (auto _ : state) {
+    qs::Simulation simulation(model);
+    const std::clock_t cpu_start = std::clock();
+    const qs::RunResult result = simulation.run();
+    cpu += static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+    if (result.status != qs::RunStatus::Completed) {
+      state.SkipWithError(result.message.c_str());
+      break;
+    }
+    simulated += result.simulated_time;
+    wall += result.wall_time;
+    benchmark::DoNotOptimize(simulation.state().position.data());
+  }
+  state.counters["simulated_s"] = duration;
+  state.counters["cars"] = cars;
+  state.counters["real_time_factor"] = wall > 0 ? simulated / wall : 0.0;
+  state.counters["real_time_factor_cpu"] = cpu > 0 ? simulated / cpu : 0.0;
+}
+
+void BM_SolverModal1Car(benchmark::State& s) { run_solver(s, "modal", 1); }
+void BM_SolverBullet1Car(benchmark::State& s) { run_solver(s, "bullet", 1); }
+void BM_SolverModal8Cars(benchmark::State& s) { run_solver(s, "modal", 8); }
+void BM_SolverBullet8Cars(benchmark::State& s) { run_solver(s, "bullet", 8); }
+
+}  // namespace
+
+// 2 s: the first two waves (flange contact, wheel lift), before any derailment.
+BENCHMARK(BM_SolverModal1Car)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_SolverBullet1Car)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_SolverModal8Cars)->Arg(1)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_SolverBullet8Cars)->Arg(1)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();

@@ -1,0 +1,84 @@
+// The rigid-body engine through the command line: `run --solver bullet`,
+// determinism, `compare` and its files, and the input errors it reports.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+
+const std::string kSource = QUAKERAIL_SOURCE_DIR;
+
+std::string read_all(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+int run(const std::string& arguments) {
+  const std::string command = std::string(QUAKERAIL_BINARY) + " " + arguments + " > /dev/null 2>&1";
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(BulletEngineRegression, TwoRunsGiveIdenticalResults) {
+  const auto base = std::filesystem::temp_directory_path() / "quakerail-bullet-determinism";
+  std::filesystem::remove_all(base);
+  std::string series[2], events[2];
+  for (int r = 0; r < 2; ++r) {
+    const auto dir = base / std::to_string(r);
+    ASSERT_EQ(run("run " + kSource + "/scenes/paper-excitation-stiff.xml --solver bullet --quiet --out " +
+                  dir.string() + " --set solver.duration=1s --set output.rate=500Hz"),
+              0);
+    series[r] = read_all(dir / "timeseries.csv");
+    events[r] = read_all(dir / "events.csv");
+    const auto summary = nlohmann::json::parse(read_all(dir / "summary.json"));
+    EXPECT_EQ(summary["status"], "completed");
+  }
+  ASSERT_GT(series[0].size(), 1000u);
+  EXPECT_TRUE(series[0] == series[1]) << "timeseries.csv differs between two identical bullet runs";
+  EXPECT_TRUE(events[0] == events[1]);
+  EXPECT_NE(events[0].find("flange-contact"), std::string::npos);
+  std::filesystem::remove_all(base);
+}
+
+TEST(BulletEngineRegression, CompareWritesBothRunsAndTheComparison) {
+  const auto dir = std::filesystem::temp_directory_path() / "quakerail-compare";
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(run("compare " + kSource + "/scenes/low-amplitude.xml --quiet --out " + dir.string() +
+                " --set solver.duration=0.6s --set output.rate=500Hz"),
+            0);
+  for (const char* solver : {"modal", "bullet"}) {
+    const auto summary = nlohmann::json::parse(read_all(dir / solver / "summary.json"));
+    EXPECT_EQ(summary["status"], "completed") << solver;
+  }
+  const auto cmp = nlohmann::json::parse(read_all(dir / "compare.json"));
+  EXPECT_EQ(cmp["reference"], "modal");
+  EXPECT_EQ(cmp["compared"], "bullet");
+  EXPECT_TRUE(cmp["first_derailment_s"]["modal"].is_null());
+  ASSERT_TRUE(cmp["channels"].is_array());
+  bool carbody_y = false;
+  for (const auto& c : cmp["channels"])
+    if (c["channel"] == "car1.carbody.y") {
+      carbody_y = true;
+      ASSERT_TRUE(c["nrms"].is_number());
+      // The car body sways by millimetres in 0.6 s: both solvers follow it.
+      EXPECT_LT(c["nrms"].get<double>(), 0.05);
+    }
+  EXPECT_TRUE(carbody_y);
+  const std::string csv = read_all(dir / "compare.csv");
+  EXPECT_EQ(csv.rfind("channel,unit,nrms,", 0), 0u);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(BulletEngineRegression, UnknownSolverIsBadInput) {
+  EXPECT_EQ(run("run " + kSource + "/scenes/undisturbed.xml --solver rigid --quiet"), 2);
+  EXPECT_EQ(run("check " + kSource + "/scenes/undisturbed.xml --set solver.method=rigid"), 2);
+}
+
+}  // namespace

@@ -1,0 +1,87 @@
+#include "compare_command.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "compare/comparison.hpp"
+#include "output/run_directory.hpp"
+#include "output/time_history.hpp"
+#include "scene/document.hpp"
+#include "solver/model.hpp"
+#include "solver/simulation.hpp"
+
+namespace quakerail::tools {
+
+CLI::App* add_compare_command(CLI::App& app, CompareCommand& c) {
+  CLI::App* cmd = app.add_subcommand(
+      "compare", "Run a scene with both solvers (modal, bullet) and compare them: DIR/modal, DIR/bullet, "
+                 "DIR/compare.json and DIR/compare.csv.");
+  cmd->add_option("scene", c.scene, "Scene file (XML)")->required();
+  cmd->add_option("--out", c.out, "Directory (default: runs/<scene name>-compare)");
+  cmd->add_option("--set", c.sets, "Override a scene value: PATH=VALUE; repeatable");
+  cmd->add_flag("--quiet", c.quiet, "No table on the terminal");
+  return cmd;
+}
+
+int run_compare(const CompareCommand& c, const std::string& command_line) {
+  std::vector<scene::Override> overrides;
+  for (const auto& s : c.sets) overrides.push_back(scene::parse_override(s));
+  const std::string out =
+      c.out.empty() ? (std::filesystem::path("runs") / (std::filesystem::path(c.scene).stem().string() + "-compare")).string()
+                    : c.out;
+  const scene::Node scene = scene::read_scene(c.scene, overrides);
+  solver::Model modal = solver::compile(scene);
+  modal.solver.method = "modal";
+  solver::Model bullet = modal;
+  bullet.solver.method = "bullet";
+
+  bool failed = false;
+  auto run = [&](const solver::Model& model, const std::string& name) {
+    auto simulation = std::make_unique<solver::Simulation>(model);
+    const solver::RunResult result = simulation->run();
+    output::RunInfo info;
+    info.command_line = command_line;
+    info.overrides = c.sets;
+    info.solver = name;
+    output::write_run_directory((std::filesystem::path(out) / name).string(), *simulation, result, info);
+    if (result.status == solver::RunStatus::Failed) {
+      failed = true;
+      std::cerr << "quakerail: " << name << ": " << result.message << "\n";
+    }
+    if (!c.quiet)
+      std::printf("%-6s %8.3f s simulated in %8.2f s wall (%.3fx real time)\n", name.c_str(), result.simulated_time,
+                  result.wall_time, result.wall_time > 0 ? result.simulated_time / result.wall_time : 0.0);
+    return simulation;
+  };
+  const auto a = run(modal, "modal");
+  const auto b = run(bullet, "bullet");
+  const compare::Comparison cmp = compare::compare_runs(*a, *b, "modal", "bullet");
+  output::write_file_atomically((std::filesystem::path(out) / "compare.json").string(), compare::comparison_json(cmp));
+  output::write_file_atomically((std::filesystem::path(out) / "compare.csv").string(), compare::comparison_csv(cmp));
+
+  if (!c.quiet) {
+    std::printf("window: 0 to %.4f s (first derailment in either run, else the end)\n", cmp.window_end);
+    std::printf("worst NRMS (bullet vs modal): lateral %.4g, vertical %.4g, roll %.4g, yaw %.4g\n",
+                compare::worst_nrms(cmp, ".y"), compare::worst_nrms(cmp, ".z"), compare::worst_nrms(cmp, ".roll"),
+                compare::worst_nrms(cmp, ".yaw"));
+    std::printf("%-20s %10s %10s %10s\n", "first event", "modal [s]", "bullet [s]", "diff [s]");
+    for (const auto& e : cmp.events) {
+      if (e.time_a < 0 && e.time_b < 0) continue;
+      auto t = [](double v) { return v >= 0 ? std::to_string(v) : std::string("-"); };
+      std::printf("%-20s %10s %10s %10s\n", e.kind.c_str(), t(e.time_a).c_str(), t(e.time_b).c_str(),
+                  e.time_a >= 0 && e.time_b >= 0 ? std::to_string(e.time_b - e.time_a).c_str() : "-");
+    }
+    std::printf("%-34s %12s %12s %12s\n", "channel", "NRMS", "RMS diff", "peak diff");
+    for (const auto& d : cmp.channels) {
+      if (d.channel.find(".d_y") != std::string::npos) continue;
+      std::printf("%-34s %12s %12.4g %12.4g %s\n", d.channel.c_str(),
+                  d.nrms >= 0 ? std::to_string(d.nrms).c_str() : "(still)", d.rms_difference, d.peak_difference,
+                  d.unit.c_str());
+    }
+    std::cout << "compare directory: " << out << "\n";
+  }
+  return failed ? 1 : 0;
+}
+
+}  // namespace quakerail::tools

@@ -1,0 +1,21 @@
+#pragma once
+// `quakerail compare SCENE`: the scene with both solvers (modal as the
+// reference, bullet), both run directories, and compare.json / compare.csv.
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+namespace quakerail::tools {
+
+struct CompareCommand {
+  std::string scene;
+  std::string out;  ///< default runs/<scene>-compare
+  std::vector<std::string> sets;
+  bool quiet = false;
+};
+
+CLI::App* add_compare_command(CLI::App& app, CompareCommand& command);
+/// Exit code: 0 both runs completed, 1 a run failed; bad input throws InputError.
+int run_compare(const CompareCommand& command, const std::string& command_line);
+
+}  // namespace quakerail::tools
