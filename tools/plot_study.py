@@ -80,9 +80,15 @@ def main():
     if args.bound is not None:
         ax.axhline(args.bound, color="grey", linestyle="--", label=args.bound_label)
     ax.set_xscale("log")
+    # Label the grid's own values: a log axis over one decade has one tick otherwise.
+    xs_all = sorted({float(r[x_name]) for r in rows})
+    if len(xs_all) <= 20:
+        ax.set_xticks(xs_all)
+        ax.set_xticklabels([f"{x:g}" for x in xs_all], fontsize=8)
+        ax.minorticks_off()
     ax.set_xlabel(f"{x_name} [Hz]" if x_name.endswith("frequency") else x_name)
     ax.set_ylabel(f"critical {path.split('.')[-1]} [{unit}]" if unit else f"critical {path}")
-    ax.set_title("Derailment limit (bisection; bars: final bracket)")
+    ax.set_title("Derailment limit (search; bars: final bracket)")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
     out = args.out or os.path.join(args.study_dir, "figures")
