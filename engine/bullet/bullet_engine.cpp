@@ -140,8 +140,12 @@ struct BulletEngine::Impl {
     rb.applyTorque((point - rb.getCenterOfMassPosition()).cross(force));
   }
 
-  /// Kinematics of wheel w against its rail from the wheelset's pose.
-  void wheel_kinematics(size_t w, double time, contact::WheelRailKinematics& k, btVector3& arm) const {
+  /// Kinematics of wheel w against its rail: small-angle, the modal solver's
+  /// u_R = u + θ × r on the generalised coordinates (the contact law is
+  /// linear in roll: with the rotated point, r0·φ²/2 alone would be as large as
+  /// the static Hertz approach at φ = 0.02); else the rotated point R.
+  void wheel_kinematics(size_t w, double time, const State& state, contact::WheelRailKinematics& k,
+                        btVector3& arm) const {
     const vehicle::TrainModel& train = model.train;
     const vehicle::Wheel& wheel = train.wheels[w];
     const btRigidBody& rb = *bodies[wheel.body];
@@ -158,14 +162,29 @@ struct BulletEngine::Impl {
     solver::TrackModel::irregularity(model.track.vertical, track_x, &ez, &ez_slope);
     btScalar yaw, pitch, roll;
     rb.getWorldTransform().getBasis().getEulerZYX(yaw, pitch, roll);
-    k.d_y = s * (u.y() - ey);
-    k.d_y_rate = s * (rate.y() - V * ey_slope);
-    k.d_z = u.z() - ez - wheel.static_approach;
-    k.d_z_rate = rate.z() - V * ez_slope;
-    k.roll = s * roll;
-    k.roll_rate = s * rb.getAngularVelocity().x();
-    k.yaw = yaw;
-    k.yaw_rate = rb.getAngularVelocity().z();
+    if (small_angle) {
+      const Body& ws = train.bodies[wheel.body];
+      const Eigen::VectorXd &x = state.position, &v = state.velocity;
+      const int iy = ws.dof[kLateral], iz = ws.dof[kVertical], ir = ws.dof[kRoll], iw = ws.dof[kYaw];
+      k.d_y = s * (x[iy] + r0 * x[ir] - ey);
+      k.d_y_rate = s * (v[iy] + r0 * v[ir] - V * ey_slope);
+      k.d_z = x[iz] + s * b0 * x[ir] - ez - wheel.static_approach;
+      k.d_z_rate = v[iz] + s * b0 * v[ir] - V * ez_slope;
+      k.roll = s * x[ir];
+      k.roll_rate = s * v[ir];
+      k.yaw = x[iw];
+      k.yaw_rate = v[iw];
+      arm = local;
+    } else {
+      k.d_y = s * (u.y() - ey);
+      k.d_y_rate = s * (rate.y() - V * ey_slope);
+      k.d_z = u.z() - ez - wheel.static_approach;
+      k.d_z_rate = rate.z() - V * ez_slope;
+      k.roll = s * roll;
+      k.roll_rate = s * rb.getAngularVelocity().x();
+      k.yaw = yaw;
+      k.yaw_rate = rb.getAngularVelocity().z();
+    }
     k.speed = V;
     k.spin = V / r0;
     k.half_spacing = b0;
@@ -264,7 +283,7 @@ struct BulletEngine::Impl {
       solver::WheelResult& out = scratch.wheels[w];
       contact::WheelRailKinematics& k = out.kinematics;
       btVector3 arm;
-      wheel_kinematics(w, time, k, arm);
+      wheel_kinematics(w, time, state, k, arm);
       contact::WheelRailForces& f = out.forces;
       contact_law(mode, k, f);
 
@@ -291,8 +310,6 @@ struct BulletEngine::Impl {
       }
 
       btRigidBody& rb = *bodies[wheel.body];
-      // Small-angle: the law's forces act at R's nominal arm, as in the modal solver.
-      if (small_angle) arm = btVector3(0, s * train.half_spacing, -train.wheel_radius);
       const btVector3 point = rb.getCenterOfMassPosition() + arm;
       const btVector3 rate = point_velocity(rb, point);
       WheelRailConstraint& c = *wheel_constraints[w];
