@@ -341,7 +341,10 @@ std::vector<ElementSpec> build_schema() {
                              "Rayleigh α (1/s): with α or β given, 2ζω = α + β ω² replaces 'damping'."),
                 non_negative("rayleigh-stiffness", dim::time, "0 s",
                              "Rayleigh β (s), see rayleigh-mass."),
-                choice("mass-matrix", "consistent|lumped", "consistent", "Element mass matrices.")},
+                choice("mass-matrix", "consistent|lumped", "consistent", "Element mass matrices."),
+                positive("rail-joint-length", dim::length, "1 m",
+                         "The continuous rail passes from one rail line to the next (a joint between viaduct "
+                         "blocks) or to the rigid ground (an abutment) smoothly over ± this length.")},
                {{"contact-surface", 0, -1}, {"girder-bridge", 0, 1}, {"viaduct", 0, 1},   {"gmsh", 0, -1},
                 {"material", 0, -1},        {"beam-section", 0, -1}, {"shell-section", 0, -1}, {"node", 0, -1},
                 {"truss", 0, -1},           {"beam", 0, -1},         {"shell", 0, -1},     {"solid", 0, -1},
@@ -559,8 +562,23 @@ std::vector<ElementSpec> build_schema() {
                  direction == "lateral" ? "Lateral (transverse) ground acceleration, left positive."
                                         : "Vertical ground acceleration, up positive.",
                  {},
-                 {{"sine", 0, 1}, {"record", 0, 1}}});
+                 {{"sine", 0, 1}, {"record", 0, 1}, {"kanai-tajimi", 0, 1}}});
   }
+  s.push_back({"kanai-tajimi",
+               "A synthetic earthquake: Kanai–Tajimi filtered white noise (Kanai 1957; Tajimi 1960) under a "
+               "Jennings–Housner–Tsai envelope (rise, strong phase, decay), scaled to a peak; deterministic for a "
+               "seed (docs/model-excitation.md).",
+               {positive("peak", dim::acceleration, "", "Peak absolute acceleration of the motion (may be written in g)."),
+                positive("ground-frequency", dim::frequency, "2.48 Hz", "Soil frequency ω_g/2π (firm soil)."),
+                quantity("ground-damping", dim::none, "0.6", "Soil damping ζ_g.", 0.01, 5.0),
+                positive("duration", dim::time, "30 s", "Length of the motion."),
+                positive("step", dim::time, "0.005 s", "Sample step."),
+                positive("rise", dim::time, "2 s", "End of the quadratic rise."),
+                positive("strong-end", dim::time, "12 s", "End of the strong phase."),
+                non_negative("decay", dim::frequency, "0.25 Hz", "Exponential decay rate after the strong phase (1/s)."),
+                non_negative("start", dim::time, "0 s", "Time at which the motion begins."),
+                integer("seed", "1", "Seed of the random generator.", 0, 2e9)},
+               {}});
   s.push_back({"sine",
                "a(t) = A·sin(2π f (t − start) + phase) for N waves from 'start'.",
                {positive("frequency", dim::frequency, "", "Frequency f."),

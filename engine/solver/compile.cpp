@@ -57,7 +57,23 @@ excitation::AccelerationHistory history_of(const scene::Node* direction) {
     o.honour_header_count = record->boolean("honour-header-count");
     return excitation::read_record(existing_file(*record, "file", "acceleration record"), o);
   }
-  throw direction->error("expected a <sine> or a <record>");
+  if (const scene::Node* kt = direction->child("kanai-tajimi")) {
+    excitation::KanaiTajimiOptions o;
+    o.target_peak = kt->number("peak");
+    o.ground_frequency = 2.0 * 3.14159265358979323846 * kt->number("ground-frequency");
+    o.ground_damping = kt->number("ground-damping");
+    o.duration = kt->number("duration");
+    o.step = kt->number("step");
+    o.rise_time = kt->number("rise");
+    o.strong_end = kt->number("strong-end");
+    o.decay = kt->number("decay");
+    o.start = kt->number("start");
+    o.seed = static_cast<std::uint64_t>(kt->integer("seed"));
+    if (o.rise_time >= o.strong_end || o.strong_end >= o.duration)
+      throw kt->error("expected rise < strong-end < duration");
+    return excitation::make_kanai_tajimi(o);
+  }
+  throw direction->error("expected a <sine>, a <record> or a <kanai-tajimi>");
 }
 
 }  // namespace

@@ -26,7 +26,7 @@ Scratch::Scratch(const Model& model)
       if (a != b && wheels_of_train[a].body == wheels_of_train[b].body) partner_wheel[a] = static_cast<int>(b);
   if (const auto& s = model.structure) {
     rails.resize(wheels_of_train.size());
-    for (RailRows& r : rails) r.value = r.slope = Eigen::MatrixXd::Zero(3, s->mode_count());
+    for (RailRows& r : rails) r.value = r.slope = r.work_value = r.work_slope = Eigen::MatrixXd::Zero(3, s->mode_count());
     for (const auto& spring : s->springs) springs.emplace_back(spring.law);
     spring_deformation.assign(s->springs.size(), 0.0);
     spring_force.assign(s->springs.size(), 0.0);
@@ -40,9 +40,7 @@ void update_rail_rows(const Model& model, double time, Scratch& scratch) {
     const vehicle::Wheel& wheel = model.train.wheels[w];
     const double x = model.train.track_position(model.train.bodies[wheel.body], time);
     RailRows& r = scratch.rails[w];
-    const structure::CarriedRail* rail = s.rail_at(wheel.side, x);
-    r.on_structure = rail != nullptr;
-    if (rail) rail->line.shape_rows(s.basis, x - rail->start, r.value, r.slope);
+    r.on_structure = s.rail_rows(wheel.side, x, r.value, r.slope, r.work_value, r.work_slope);
   }
   scratch.rail_rows_time = time;
 }

@@ -30,7 +30,7 @@ struct WheelResult {
 /// displacement at the wheel (3 × modes) and their derivative along the track.
 struct RailRows {
   bool on_structure = false;
-  Eigen::MatrixXd value, slope;
+  Eigen::MatrixXd value, slope, work_value, work_slope;
   double lateral = 0.0, vertical = 0.0, lateral_rate = 0.0, vertical_rate = 0.0;  ///< at the iterate
 };
 

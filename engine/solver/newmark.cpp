@@ -25,12 +25,25 @@ NewmarkIntegrator::NewmarkIntegrator(Eigen::VectorXd mass_diagonal, Eigen::Matri
       settings_(settings) {
   const int n = static_cast<int>(mass_.size());
   QUAKERAIL_CHECK(settings_.time_step > 0.0, "time step must be positive");
+  // Unknowns at the end that the reference matrices do not couple to any other
+  // (the modes of a flexible structure) are solved by division: only the
+  // leading block is factorised.
+  coupled_ = n;
+  const auto uncoupled = [&](int i) {
+    for (int j = 0; j < n; ++j)
+      if (j != i && (stiffness_(i, j) != 0.0 || stiffness_(j, i) != 0.0 || damping_(i, j) != 0.0 ||
+                     damping_(j, i) != 0.0))
+        return false;
+    return true;
+  };
+  while (coupled_ > 1 && uncoupled(coupled_ - 1)) --coupled_;
   for (int level = 0; level <= settings_.max_subdivisions; ++level) {
     const double dt = settings_.time_step / std::ldexp(1.0, level);
     const double a0 = 1.0 / (settings_.beta * dt * dt), a1 = settings_.gamma / (settings_.beta * dt);
     Eigen::MatrixXd effective = stiffness_ + a1 * damping_;
     effective.diagonal() += a0 * mass_;
-    factorised_.emplace_back(effective);
+    factorised_.emplace_back(effective.topLeftCorner(coupled_, coupled_));
+    inverse_diagonal_.push_back(effective.diagonal().tail(n - coupled_).cwiseInverse());
   }
   saved_x_.assign(settings_.max_subdivisions + 1, Eigen::VectorXd::Zero(n));
   saved_v_ = saved_x_;
@@ -81,7 +94,10 @@ StepReport NewmarkIntegrator::substep(int level, double t, Eigen::VectorXd& x, E
       return report;
     }
     if (using_jacobian) newton_step_ = newton_lu_.solve(residual_);
-    else newton_step_ = factorised_[level].solve(residual_);
+    else {
+      newton_step_.head(coupled_) = factorised_[level].solve(residual_.head(coupled_));
+      newton_step_.tail(n_uncoupled()) = residual_.tail(n_uncoupled()).cwiseProduct(inverse_diagonal_[level]);
+    }
     double fraction = 1.0;
     x_previous_ = x_iterate_;
     x_iterate_ = x_previous_ - newton_step_;

@@ -68,7 +68,10 @@ class NewmarkIntegrator {
   Eigen::VectorXd mass_;
   Eigen::MatrixXd damping_, stiffness_;
   NewmarkSettings settings_;
-  std::vector<Eigen::PartialPivLU<Eigen::MatrixXd>> factorised_;  // one per subdivision level
+  std::vector<Eigen::PartialPivLU<Eigen::MatrixXd>> factorised_;  // one per subdivision level (leading block)
+  std::vector<Eigen::VectorXd> inverse_diagonal_;  // of the uncoupled trailing unknowns, per level
+  int coupled_ = 0;  // unknowns in the factorised leading block
+  int n_uncoupled() const { return static_cast<int>(mass_.size()) - coupled_; }
   // Scratch, sized once.
   std::vector<Eigen::VectorXd> saved_x_, saved_v_, saved_a_;
   Eigen::VectorXd x_iterate_, v_iterate_, a_iterate_, x_previous_, force_;

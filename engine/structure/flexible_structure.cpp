@@ -1,5 +1,6 @@
 #include "structure/flexible_structure.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -230,6 +231,49 @@ ParsedStructure parse(const scene::Node& s, double b) {
 
 }  // namespace
 
+bool FlexibleStructure::rail_rows(int side, double x, Eigen::Ref<Eigen::MatrixXd> value,
+                                  Eigen::Ref<Eigen::MatrixXd> slope, Eigen::Ref<Eigen::MatrixXd> work_value,
+                                  Eigen::Ref<Eigen::MatrixXd> work_slope) const {
+  const double l = joint_length;
+  // The chain nearest to x within its extended range [start − l, end + l].
+  const CarriedRail* a = nullptr;
+  for (const CarriedRail& r : rails)
+    if (r.side == side && x >= r.start - l && x <= r.end + l && (!a || std::abs(x - 0.5 * (r.start + r.end)) <
+                                                                           std::abs(x - 0.5 * (a->start + a->end))))
+      a = &r;
+  if (!a) return false;
+  // Which end's transition x is in (if any), and the neighbour beyond it.
+  const bool at_end = x > a->end - l, at_start = x < a->start + l;
+  if (!at_end && !at_start) {
+    a->line.shape_rows(basis, x - a->start, value, slope);
+    return true;
+  }
+  const double joint = at_end ? a->end : a->start;
+  const CarriedRail* b = nullptr;
+  for (const CarriedRail& r : rails)
+    if (&r != a && r.side == side && std::abs((at_end ? r.start : r.end) - joint) <= 1e-6) b = &r;
+  // Smooth (C¹) weight of the chain beyond the joint: 0 at joint − l, 1 at joint + l.
+  const double u = std::clamp((x - joint + l) / (2 * l), 0.0, 1.0);
+  const double smooth = u * u * (3 - 2 * u), smooth_rate = 6 * u * (1 - u) / (2 * l);
+  // Weight of the chain beyond the joint (or of the ground): rising past a's end,
+  // falling towards a's start.
+  const double w_far = at_end ? smooth : 1 - smooth;
+  const double dw_far = at_end ? smooth_rate : -smooth_rate;
+  // This chain, clamped beyond its end (a chain ends at its last node).
+  a->line.shape_rows(basis, x - a->start, value, slope);
+  if (x < a->start || x > a->end) slope.setZero();
+  if (b) {
+    b->line.shape_rows(basis, x - b->start, work_value, work_slope);
+    if (x < b->start || x > b->end) work_slope.setZero();
+  } else {
+    work_value.setZero();  // rigid ground
+    work_slope.setZero();
+  }
+  slope = (1 - w_far) * slope + w_far * work_slope + dw_far * (work_value - value);
+  value = (1 - w_far) * value + w_far * work_value;
+  return true;
+}
+
 StructureModel structure_model_from_scene(const scene::Node& structure, double rail_half_spacing) {
   return parse(structure, rail_half_spacing).model;
 }
@@ -238,6 +282,7 @@ std::shared_ptr<const FlexibleStructure> build_flexible_structure(const scene::N
   ParsedStructure parsed = parse(s, b);
   auto out = std::make_shared<FlexibleStructure>();
   out->model = std::move(parsed.model);
+  out->joint_length = s.number("rail-joint-length");
   const StructureModel& m = out->model;
   if (m.nodes.empty())
     throw s.error("a modal structure needs nodes and elements: expected a generator (<girder-bridge>, <viaduct>), "
@@ -261,7 +306,24 @@ std::shared_ptr<const FlexibleStructure> build_flexible_structure(const scene::N
                     std::to_string(basis.frequencies(i)) +
                     " Hz): expected a supported structure (add <support>s so it cannot move freely)");
 
+  // A chain crossing coincident nodes (the joint between two viaduct blocks)
+  // becomes one rail line per part: the rail follows each block on its own.
+  std::vector<RailSpec> chains;
   for (const RailSpec& r : parsed.rails) {
+    RailSpec part = r;
+    part.nodes = {r.nodes.front()};
+    for (std::size_t i = 1; i < r.nodes.size(); ++i) {
+      const auto& a = m.nodes[static_cast<std::size_t>(m.node_index(r.nodes[i - 1], r.where))].position;
+      const auto& b = m.nodes[static_cast<std::size_t>(m.node_index(r.nodes[i], r.where))].position;
+      if ((b - a).norm() <= 1e-9 * std::max(1.0, a.norm()) && part.nodes.size() >= 2) {
+        chains.push_back(part);
+        part.nodes.clear();
+      }
+      part.nodes.push_back(r.nodes[i]);
+    }
+    chains.push_back(part);
+  }
+  for (const RailSpec& r : chains) {
     for (int side : {+1, -1}) {
       if (r.side != 0 && r.side != side) continue;
       const double y = r.side == 0 ? side * r.offset_y : r.offset_y;

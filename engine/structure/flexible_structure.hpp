@@ -48,12 +48,16 @@ struct FlexibleStructure {
   Eigen::MatrixXd damping_coupling;
 
   int mode_count() const { return basis.mode_count(); }
-  /// The rail of that side that carries track position x, or null (rigid ground).
-  const CarriedRail* rail_at(int side, double x) const {
-    for (const CarriedRail& r : rails)
-      if (r.side == side && x >= r.start && x <= r.end) return &r;
-    return nullptr;
-  }
+  /// Half length of the transition at a chain's end (m): the rail, continuous,
+  /// passes from one chain to the next (a joint between viaduct blocks) or to
+  /// the rigid ground (an abutment) over ±joint_length.
+  double joint_length = 1.0;
+
+  /// Rows of the rail of that side at track position x (3 × modes value and
+  /// d/dx), with the transitions at chain ends; false (rows untouched) where
+  /// the rail lies on rigid ground. `work_*`: scratch of the same size. No allocation.
+  bool rail_rows(int side, double x, Eigen::Ref<Eigen::MatrixXd> value, Eigen::Ref<Eigen::MatrixXd> slope,
+                 Eigen::Ref<Eigen::MatrixXd> work_value, Eigen::Ref<Eigen::MatrixXd> work_slope) const;
 };
 
 /// From <structure kind="modal">: generators, Gmsh meshes, nodes and elements,

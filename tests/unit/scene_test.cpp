@@ -64,7 +64,7 @@ const BadScene kBadScenes[] = {
     {"root-not-scene.xml", 2, "root element is <scenery>; expected <scene>"},
     {"rate-faster-than-step.xml", 9, "expected a rate no faster than one sample per time step"},
     {"zero-speed-unit.xml", 4, "unknown unit 'hour'"},
-    {"empty-sine.xml", 9, "expected a <sine> or a <record>"},
+    {"empty-sine.xml", 9, "expected a <sine>, a <record> or a <kanai-tajimi>"},
 };
 
 class BadSceneTest : public ::testing::TestWithParam<BadScene> {};

@@ -1,0 +1,160 @@
+// The flexible structure's input: scene elements, generators, Gmsh meshes, rail
+// lines, and the errors for bad structures (file:line, exit code 2).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <string>
+
+#include "scene/document.hpp"
+#include "solver/model.hpp"
+#include "structure/flexible_structure.hpp"
+#include "structure/gmsh.hpp"
+
+namespace qs = quakerail::structure;
+
+namespace {
+
+const std::string kSource = QUAKERAIL_SOURCE_DIR;
+const std::string kBad = kSource + "/tests/data/bad/";
+const std::string kData = kSource + "/tests/data/structure/";
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;
+};
+
+CommandResult run_command(const std::string& arguments) {
+  const std::string command = std::string(QUAKERAIL_BINARY) + " " + arguments + " 2>&1";
+  CommandResult result;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return result;
+  std::array<char, 4096> buffer{};
+  while (fgets(buffer.data(), buffer.size(), pipe)) result.output += buffer.data();
+  const int status = pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+struct BadStructure {
+  const char* file;
+  const char* located;   ///< "file:line" the message must start with
+  const char* expected;  ///< what was found / expected
+};
+
+const BadStructure kBadStructures[] = {
+    {"structure-mechanism.xml", "structure-mechanism.xml:11", "the structure is a mechanism (singular stiffness)"},
+    {"structure-zero-density.xml", "structure-zero-density.xml:7", "'density': out of range: expected a value > 0"},
+    {"structure-missing-material.xml", "structure-missing-material.xml:13", "unknown material 'concrete'"},
+    {"structure-repeated-node.xml", "structure-repeated-node.xml:13", "uses node 2 more than once"},
+    {"structure-zero-thickness.xml", "structure-zero-thickness.xml:9", "'thickness': out of range: expected a value > 0"},
+    {"structure-rail-order.xml", "structure-rail-order.xml:16", "expected nodes in ascending track position x"},
+    {"structure-rail-unknown-node.xml", "structure-rail-unknown-node.xml:16", "unknown node 9"},
+    {"structure-rigid-generator.xml", "structure-rigid-generator.xml:7", "expected <structure kind=\"modal\">"},
+    {"structure-no-rail-line.xml", "structure-no-rail-line.xml:6", "needs at least one <rail-line>"},
+    {"structure-gmsh-triangles.xml", "structure-triangles.msh:12", "triangle elements are not supported"},
+    {"structure-node-list.xml", "structure-node-list.xml:12", "expected node ids (non-negative integers), found 'two'"},
+};
+
+class BadStructureTest : public ::testing::TestWithParam<BadStructure> {};
+
+}  // namespace
+
+TEST_P(BadStructureTest, ExitsWithCode2AndPointsAtTheLine) {
+  const BadStructure& c = GetParam();
+  const CommandResult r = run_command("check " + kBad + c.file);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(std::string(c.located) + ": error: "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(c.expected), std::string::npos) << "expected \"" << c.expected << "\" in:\n" << r.output;
+  EXPECT_EQ(r.output.find("internal error"), std::string::npos) << r.output;
+}
+
+INSTANTIATE_TEST_SUITE_P(Structures, BadStructureTest, ::testing::ValuesIn(kBadStructures),
+                         [](const ::testing::TestParamInfo<BadStructure>& info) {
+                           std::string name = info.param.file;
+                           name = name.substr(0, name.find('.'));
+                           for (char& ch : name)
+                             if (ch == '-') ch = '_';
+                           return name;
+                         });
+
+TEST(StructureGmsh, ReadsFormat41Lines) {
+  qs::StructureModel m;
+  qs::GmshOptions o;
+  o.material = "steel";
+  o.beam_section = "b";
+  o.id_offset = 100;
+  o.translation = {1.0, 0.0, -2.0};
+  qs::read_gmsh(kData + "beam-line-v41.msh", o, m);
+  ASSERT_EQ(m.nodes.size(), 3u);
+  ASSERT_EQ(m.beams.size(), 2u);
+  EXPECT_EQ(m.nodes[1].id, 102);
+  EXPECT_DOUBLE_EQ(m.nodes[2].position.x(), 11.0);
+  EXPECT_DOUBLE_EQ(m.nodes[2].position.z(), -2.0);
+  EXPECT_EQ(m.beams[1].nodes[0], 102);
+  EXPECT_EQ(m.beams[1].nodes[1], 103);
+  EXPECT_NE(m.nodes[0].where.to_string().find("beam-line-v41.msh:"), std::string::npos);
+}
+
+TEST(StructureGmsh, ReadsFormat22QuadsHexahedraTetrahedraAndSkipsPoints) {
+  qs::StructureModel m;
+  qs::GmshOptions o;
+  o.material = "concrete";
+  o.shell_section = "deck";
+  qs::read_gmsh(kData + "plate-and-block-v22.msh", o, m);
+  EXPECT_EQ(m.nodes.size(), 12u);
+  ASSERT_EQ(m.shells.size(), 1u);
+  ASSERT_EQ(m.solids.size(), 2u);
+  EXPECT_EQ(m.solids[0].shape, qs::SolidShape::hex8);
+  EXPECT_EQ(m.solids[1].shape, qs::SolidShape::tet4);
+  EXPECT_EQ(m.solids[0].nodes[6], 7);
+  EXPECT_EQ((m.shells[0].nodes), (std::array<int, 4>{2, 9, 10, 3}));
+}
+
+TEST(StructureGmsh, LinesWithoutASectionAreAnErrorAtTheirLine) {
+  qs::StructureModel m;
+  qs::GmshOptions o;
+  o.material = "steel";
+  try {
+    qs::read_gmsh(kData + "beam-line-v41.msh", o, m);
+    FAIL() << "expected an InputError";
+  } catch (const quakerail::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("beam-line-v41.msh:21"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no beam-section"), std::string::npos) << e.what();
+  }
+}
+
+TEST(StructureRailLine, SlopeRowsAreTheDerivativeOfTheValueRows) {
+  // A chain of shell nodes (viaduct deck: linear) and a girder of beams
+  // (Hermite): d/ds of the rows against central differences between nodes.
+  for (const char* generator : {"<viaduct spans-per-block=\"2\" slab-elements-per-span=\"3\" column-elements=\"2\"/>",
+                                "<girder-bridge span=\"20 m\" elements=\"6\"/>"}) {
+    const std::string xml = R"(<?xml version="1.0"?>
+<scene name="rows">
+  <include file=")" + kSource + R"(/scenes/vehicles/shinkansen.xml"/>
+  <train speed="100 km/h"><car/></train>
+  <track/>
+  <structure kind="modal" modes="12">)" + std::string(generator) + R"(</structure>
+</scene>
+)";
+    const quakerail::scene::Node scene = quakerail::scene::read_scene_text(xml, "rows.xml");
+    const auto structure = qs::build_flexible_structure(*scene.child("structure"), 0.75);
+    ASSERT_EQ(structure->rails.size(), 2u);
+    const qs::CarriedRail& rail = structure->rails[0];
+    EXPECT_EQ(rail.side, 1);
+    EXPECT_NEAR(rail.end - rail.start, 20.0, 1e-9);
+    const int m = structure->mode_count();
+    Eigen::MatrixXd v(3, m), d(3, m), vp(3, m), vm(3, m), dummy(3, m);
+    for (double s : {1.1, 5.0, 9.7, 13.1, 18.2}) {
+      const double h = 1e-5;
+      rail.line.shape_rows(structure->basis, s, v, d);
+      rail.line.shape_rows(structure->basis, s + h, vp, dummy);
+      rail.line.shape_rows(structure->basis, s - h, vm, dummy);
+      const Eigen::MatrixXd numeric = (vp - vm) / (2 * h);
+      EXPECT_LT((numeric - d).cwiseAbs().maxCoeff(), 1e-6 * std::max(1.0, d.cwiseAbs().maxCoeff()))
+          << generator << " s = " << s;
+      EXPECT_GT(v.row(2).cwiseAbs().maxCoeff(), 0.0) << generator;
+    }
+  }
+}
