@@ -1,0 +1,115 @@
+// The train on a flexible structure, through the whole solver (compile →
+// Simulation): the quasi-static limit against beam theory, and the stiff limit
+// against the rigid structure of the first slice.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "scene/document.hpp"
+#include "solver/model.hpp"
+#include "solver/simulation.hpp"
+#include "structure/flexible_structure.hpp"
+
+namespace {
+
+const std::string kSource = QUAKERAIL_SOURCE_DIR;
+
+quakerail::solver::Model compile_text(const std::string& body) {
+  const std::string xml = "<?xml version=\"1.0\"?>\n<scene name=\"coupling\">\n  <include file=\"" + kSource +
+                          "/scenes/vehicles/shinkansen.xml\"/>\n" + body + "</scene>\n";
+  return quakerail::solver::compile(quakerail::scene::read_scene_text(xml, "coupling.xml"));
+}
+
+double peak_abs(const quakerail::solver::Simulation& s, const std::string& channel, double* at = nullptr) {
+  const auto& h = s.history();
+  const int c = h.channel_index(channel), t = h.channel_index("time");
+  EXPECT_GE(c, 0) << channel;
+  double peak = 0.0;
+  for (size_t r = 0; r < h.rows(); ++r)
+    if (std::abs(h.value(r, c)) > peak) {
+      peak = std::abs(h.value(r, c));
+      if (at) *at = h.value(r, t);
+    }
+  return peak;
+}
+
+}  // namespace
+
+// Source: Euler–Bernoulli static deflection of a simply supported beam, midspan
+// deflection under a load P at a ≤ L/2: P a (3L² − 4a²)/(48 EI) (Roark's Formulas,
+// Table 8.1 case 1e). A car crossing the C4 girder at 10 km/h (α = v/(2 f1 L) =
+// 0.012, dynamic amplification below 2 % by Frýba) must reach the largest
+// quasi-static midspan deflection of its eight wheel loads within 3 %.
+TEST(StructureCoupling, SlowCrossingMatchesTheStaticInfluenceLine) {
+  const auto model = compile_text(R"(
+  <train speed="10 km/h" start="-14 m"><car/></train>
+  <track/>
+  <structure kind="modal" modes="12" damping="0.02">
+    <girder-bridge span="25 m" elements="20" depth="1 m"/>
+    <monitor name="midspan" x="12.5 m" z="-1 m"/>
+  </structure>
+  <solver duration="14 s" time-step="2e-4 s"/>
+  <output rate="100 Hz" channels="wheels structure"/>
+)");
+  ASSERT_TRUE(model.structure);
+  quakerail::solver::Simulation simulation(model);
+  const auto result = simulation.run();
+  ASSERT_EQ(result.status, quakerail::solver::RunStatus::Completed) << result.message;
+  const double L = 25.0, EI = 2.87e9 * 2.90;
+  // Largest static midspan deflection as the car's wheel loads move across.
+  double expected = 0.0;
+  const auto& train = model.train;
+  for (double centre = -20.0; centre <= 45.0; centre += 0.01) {
+    double w = 0.0;
+    for (const auto& wheel : train.wheels) {
+      const double x = centre + train.bodies[wheel.body].x_offset;
+      if (x <= 0.0 || x >= L) continue;
+      const double a = std::min(x, L - x);
+      w += wheel.static_load * a * (3 * L * L - 4 * a * a) / (48 * EI);
+    }
+    expected = std::max(expected, w);
+  }
+  double when = 0.0;
+  const double got = peak_abs(simulation, "structure.midspan.uz", &when);
+  std::printf("[coupling] quasi-static midspan deflection: expected %.4f mm, got %.4f mm (%+.2f%%) at %.2f s\n",
+              1e3 * expected, 1e3 * got, 100 * (got / expected - 1), when);
+  EXPECT_NEAR(got, expected, 0.03 * expected);
+}
+
+// The no-mode limit: a girder 1e12 times stiffer than the C4 beam (static deflection under the car ~1e-10 m; the difference falls as 1/E: 15 % of the wheel forces at 1e6, 0.2 % at 1e9), long enough to
+// carry the car for the whole run, gives the rigid structure's response under a
+// lateral sine (the rails then move with the ground).
+TEST(StructureCoupling, StiffStructureIsTheRigidLimit) {
+  const std::string common = R"(
+  <train speed="300 km/h" start="20 m"><car/></train>
+  <track/>
+  <excitation><lateral><sine frequency="1 Hz" amplitude="2 m/s^2" waves="1"/></lateral></excitation>
+  <solver duration="1 s"/>
+  <output rate="1000 Hz" channels="bodies wheels"/>
+)";
+  const auto rigid_model = compile_text(common + "<structure kind=\"rigid\"/>\n");
+  const auto stiff_model = compile_text(common + R"(<structure kind="modal" modes="10">
+    <girder-bridge span="400 m" elements="100" youngs-modulus="2.87e21 Pa"/>
+  </structure>
+)");
+  quakerail::solver::Simulation rigid(rigid_model), stiff(stiff_model);
+  ASSERT_EQ(rigid.run().status, quakerail::solver::RunStatus::Completed);
+  ASSERT_EQ(stiff.run().status, quakerail::solver::RunStatus::Completed);
+  for (const std::string channel : {"car1.carbody.y", "car1.wheelset1.y", "car1.wheelset1.left.lateral-force",
+                                    "car1.wheelset1.left.vertical-force"}) {
+    const auto& a = rigid.history();
+    const auto& b = stiff.history();
+    const int ca = a.channel_index(channel), cb = b.channel_index(channel);
+    ASSERT_GE(ca, 0);
+    ASSERT_GE(cb, 0);
+    ASSERT_EQ(a.rows(), b.rows());
+    double difference = 0.0, scale = 0.0;
+    for (size_t r = 0; r < a.rows(); ++r) {
+      difference = std::max(difference, std::abs(a.value(r, ca) - b.value(r, cb)));
+      scale = std::max(scale, std::abs(a.value(r, ca)));
+    }
+    std::printf("[coupling] stiff vs rigid %s: max difference %.3e of peak %.3e\n", channel.c_str(), difference, scale);
+    EXPECT_LT(difference, 1e-3 * scale) << channel;
+  }
+}
