@@ -20,6 +20,8 @@
 #include "solver/simulation.hpp"
 #include "study/study.hpp"
 #include "study_command.hpp"
+#include "structure/flexible_structure.hpp"
+#include "structure/output.hpp"
 #include "vehicle/modes.hpp"
 #include "visual_commands.hpp"
 #include "compare_command.hpp"
@@ -85,8 +87,10 @@ int main(int argc, char** argv) {
   check->add_option("scene", scene_path, "Scene file (XML)")->required();
   check->add_option("--set", sets, "Override a scene value: PATH=VALUE; repeatable");
 
-  CLI::App* modes = app.add_subcommand("modes", "Print the suspension modes of the scene's train (wheelsets held).");
+  CLI::App* modes = app.add_subcommand("modes", "Print the suspension modes of the scene's train (wheelsets held) and, "
+                                                "for a modal structure, its modes (CSV and VTK in --out).");
   modes->add_option("scene", scene_path, "Scene file (XML)")->required();
+  modes->add_option("--out", out_dir, "Directory for structure-modes.csv and structure-modes.vtk (default: runs/<scene name>)");
   modes->add_option("--set", sets, "Override a scene value: PATH=VALUE; repeatable");
 
   CLI::App* schema = app.add_subcommand("schema", "Print the scene format reference (Markdown), generated from the schema.");
@@ -210,6 +214,26 @@ int main(int argc, char** argv) {
       std::cout << "frequency [Hz]  dominant motions (share of kinetic energy)\n";
       for (const auto& m : quakerail::vehicle::suspension_modes(model.train))
         std::printf("%14.3f  %s\n", m.frequency, m.description.c_str());
+      if (model.structure) {
+        const auto& basis = model.structure->basis;
+        std::printf("\nstructure: %d modes of %d equations\n", basis.mode_count(), basis.dofs.equation_count);
+        std::printf("%6s %12s %10s   effective mass share x / y / z\n", "mode", "frequency", "damping");
+        for (int i = 0; i < basis.mode_count(); ++i) {
+          const Eigen::Vector3d share = basis.effective_mass.row(i).transpose().cwiseQuotient(basis.total_mass);
+          if (i < 20 || i == basis.mode_count() - 1)
+            std::printf("%6d %9.3f Hz %10.4f   %.3f / %.3f / %.3f\n", i + 1, basis.frequencies(i),
+                        basis.damping_ratios(i), share.x(), share.y(), share.z());
+          else if (i == 20)
+            std::printf("%6s\n", "...");
+        }
+        const Eigen::Vector3d captured = basis.effective_mass.colwise().sum().transpose().cwiseQuotient(basis.total_mass);
+        std::printf("captured mass share x / y / z: %.3f / %.3f / %.3f\n", captured.x(), captured.y(), captured.z());
+        if (out_dir.empty()) out_dir = default_run_directory(scene_path);
+        std::filesystem::create_directories(out_dir);
+        quakerail::structure::write_modes_csv(out_dir + "/structure-modes.csv", basis);
+        quakerail::structure::write_modes_vtk(out_dir + "/structure-modes.vtk", model.structure->model, basis);
+        std::cout << "wrote " << out_dir << "/structure-modes.csv and " << out_dir << "/structure-modes.vtk\n";
+      }
       return kExitSuccess;
     }
     if (app.got_subcommand("check")) {

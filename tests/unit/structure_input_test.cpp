@@ -158,3 +158,27 @@ TEST(StructureRailLine, SlopeRowsAreTheDerivativeOfTheValueRows) {
     }
   }
 }
+
+TEST(StructureModesCommand, WritesFrequenciesAndShapesOfTheSceneStructure) {
+  // Source: VALIDATION.md C1 (the C4 girder's first vertical mode, 4.778 Hz, 0.5 %).
+  const std::string out = ::testing::TempDir() + "/structure-modes-command";
+  const CommandResult r = run_command("modes " + kSource + "/scenes/bridge-resonance.xml --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("structure: 12 modes"), std::string::npos) << r.output;
+  std::FILE* csv = std::fopen((out + "/structure-modes.csv").c_str(), "r");
+  ASSERT_NE(csv, nullptr);
+  char header[512];
+  ASSERT_NE(std::fgets(header, sizeof header, csv), nullptr);
+  EXPECT_EQ(std::string(header).rfind("mode,frequency_hz,", 0), 0u) << header;
+  int mode = 0;
+  double frequency = 0.0;
+  ASSERT_EQ(std::fscanf(csv, "%d,%lf", &mode, &frequency), 2);
+  std::fclose(csv);
+  EXPECT_EQ(mode, 1);
+  EXPECT_NEAR(frequency, 4.778, 0.005 * 4.778);
+  std::FILE* vtk = std::fopen((out + "/structure-modes.vtk").c_str(), "r");
+  ASSERT_NE(vtk, nullptr);
+  ASSERT_NE(std::fgets(header, sizeof header, vtk), nullptr);
+  std::fclose(vtk);
+  EXPECT_EQ(std::string(header).rfind("# vtk DataFile", 0), 0u) << header;
+}
