@@ -2,12 +2,18 @@
 // determinism, `compare` and its files, and the input errors it reports.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+
+#include "scene/document.hpp"
+#include "solver/model.hpp"
+#include "solver/simulation.hpp"
 
 namespace {
 
@@ -79,6 +85,33 @@ TEST(BulletEngineRegression, CompareWritesBothRunsAndTheComparison) {
 TEST(BulletEngineRegression, UnknownSolverIsBadInput) {
   EXPECT_EQ(run("run " + kSource + "/scenes/undisturbed.xml --solver rigid --quiet"), 2);
   EXPECT_EQ(run("check " + kSource + "/scenes/undisturbed.xml --set solver.method=rigid"), 2);
+}
+
+// The Bullet-only scene: derailment, landing on the slab, the car body
+// rolled beyond 10° on its suspension, and the run completes.
+TEST(BulletEngineRegression, LargeRollSceneRunsToCompletion) {
+  namespace qs = quakerail::solver;
+  const auto scene = quakerail::scene::read_scene(kSource + "/scenes/bullet-large-roll.xml");
+  const qs::Model model = qs::compile(scene);
+  ASSERT_EQ(model.solver.method, "bullet");
+  qs::Simulation simulation(model);
+  const qs::RunResult result = simulation.run();
+  ASSERT_EQ(result.status, qs::RunStatus::Completed) << result.message;
+  int derailments = 0, touch_downs = 0;
+  for (const auto& e : simulation.events()) {
+    derailments += e.kind == "derailment";
+    touch_downs += e.kind == "touch-down";
+  }
+  EXPECT_EQ(derailments, 8);  // every wheel
+  EXPECT_EQ(touch_downs, 8);  // and each lands on the track structure
+  const auto& h = simulation.history();
+  const int roll = h.channel_index("car1.carbody.roll");
+  ASSERT_GE(roll, 0);
+  double peak = 0.0;
+  for (size_t r = 0; r < h.rows(); ++r) peak = std::max(peak, std::abs(h.value(r, roll)));
+  std::printf("bullet-large-roll: peak car body roll %.1f deg, %d derailments\n", peak * 180 / M_PI, derailments);
+  EXPECT_GT(peak, 10.0 * M_PI / 180);
+  EXPECT_LT(peak, 60.0 * M_PI / 180);  // rolled, not overturned
 }
 
 }  // namespace
