@@ -11,6 +11,7 @@
 #include <deque>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <thread>
 
 #include "common/error.hpp"
@@ -55,11 +56,13 @@ int worker_rank(const StudyCommand& c) {
   }
 }
 
-int coordinator_rank(const StudyCommand& c, const study::Study& s, int ranks) {
+std::string output_directory(const StudyCommand& c) {
+  return c.out.empty() ? (fs::path("runs") / fs::path(c.study_file).stem()).string() : c.out;
+}
+
+int coordinator_rank(const StudyCommand& c, const study::Study& s, study::Table& table, int ranks) {
   const auto start = std::chrono::steady_clock::now();
-  const std::string out = c.out.empty() ? (fs::path("runs") / fs::path(c.study_file).stem()).string() : c.out;
-  fs::create_directories(out);
-  study::Table table((fs::path(out) / "table.csv").string(), s);
+  const std::string out = output_directory(c);
   study::Coordinator coordinator(s, table);
   if (!c.quiet)
     coordinator.on_record = [](const study::RunRecord& r, long done, long) {
@@ -124,13 +127,16 @@ int run_study_mpi(const StudyCommand& c) {
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &ranks);
   int code = 0;
-  // Rank 0 checks the input; the others start only if it is good.
+  // Rank 0 checks the input and opens the table; the others start only if both are good.
   study::Study s;
+  std::unique_ptr<study::Table> table;
   int go = 1;
   if (rank == 0) {
     try {
       s = study::read_study(c.study_file, overrides_of(c));
       study::validate(s);
+      study::check_plan(s, output_directory(c));
+      table = std::make_unique<study::Table>((fs::path(output_directory(c)) / "table.csv").string(), s);
     } catch (const InputError& e) {
       std::cerr << e.what() << "\n";
       go = 0;
@@ -142,7 +148,7 @@ int run_study_mpi(const StudyCommand& c) {
     return rank == 0 ? 2 : 0;
   }
   try {
-    code = rank == 0 ? coordinator_rank(c, s, ranks) : worker_rank(c);
+    code = rank == 0 ? coordinator_rank(c, s, *table, ranks) : worker_rank(c);
   } catch (const InputError& e) {
     std::cerr << e.what() << "\n";
     code = 2;

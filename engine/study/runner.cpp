@@ -3,6 +3,7 @@
 #include <chrono>
 #include <exception>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -326,9 +327,46 @@ void write_results(const Study& study, const std::string& directory, Table& tabl
   write_atomically((fs::path(directory) / "summary.json").string(), j.dump(2) + "\n");
 }
 
+void check_plan(const Study& study, const std::string& directory) {
+  nlohmann::json fixed = nlohmann::json::array();
+  for (const auto& o : study.fixed) fixed.push_back(o.path + "=" + o.value);
+  nlohmann::json plan = {{"scene", fs::absolute(study.scene_file).lexically_normal().string()},
+                         {"fixed", fixed},
+                         {"columns", parameter_columns(study)},
+                         {"paths", parameter_paths(study)},
+                         {"metrics", study.metrics},
+                         {"stop_at_first_derailment", study.stop_at_first_derailment},
+                         {"settle_time", study.settle_time},
+                         {"grid_points", grid_size(study)}};
+  if (study.search)
+    plan["search"] = {{"lower", study.search->lower}, {"upper", study.search->upper},
+                      {"tolerance", study.search->tolerance}, {"scan", study.search->scan}};
+  const fs::path path = fs::path(directory) / "plan.json";
+  std::error_code ec;
+  if (fs::exists(path, ec)) {
+    std::ifstream in(path);
+    nlohmann::json before;
+    try {
+      before = nlohmann::json::parse(in);
+    } catch (const std::exception&) {
+      throw InputError({path.string(), 0}, "cannot read the plan of the earlier study in this directory");
+    }
+    if (before != plan) {
+      std::string differs;
+      for (const auto& [key, value] : plan.items())
+        if (!before.contains(key) || before[key] != value) differs += (differs.empty() ? "" : ", ") + key;
+      throw InputError({path.string(), 0}, "this directory holds a study made with other settings (" + differs +
+                                               "): its table cannot be resumed; remove it or choose another --out");
+    }
+    return;
+  }
+  fs::create_directories(directory);
+  write_atomically(path.string(), plan.dump(2) + "\n");
+}
+
 StudyOutcome run_local(const Study& study, const std::string& directory, const RunnerOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  fs::create_directories(directory);
+  check_plan(study, directory);
   Table table((fs::path(directory) / "table.csv").string(), study);
   Coordinator coordinator(study, table);
   coordinator.on_record = options.on_record;

@@ -107,6 +107,11 @@ class Coordinator {
   std::optional<InputError> resume_error_;
 };
 
+/// Writes DIR/plan.json (base scene, fixed overrides, columns, search) or, when
+/// it exists, checks that it matches: a table is resumed only by the study
+/// and settings that made it. Throws InputError otherwise.
+void check_plan(const Study& study, const std::string& directory);
+
 /// Runs the study on `options.jobs` threads and writes table.csv (finished),
 /// limits.csv and summary.json into `directory`. Throws InputError for a
 /// bracket that does not bracket (after writing what was run).

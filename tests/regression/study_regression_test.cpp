@@ -111,6 +111,12 @@ TEST(StudyRegression, SweepTableIsTheSameOnThreadsAndMpiRanks) {
   const auto summary = nlohmann::json::parse(text_of(mpi / "summary.json"));
   EXPECT_EQ(summary["mode"], "mpi");
   EXPECT_EQ(summary["workers"], 2);
+  // A table made with other settings is not resumed.
+  const Result other = shell(study("tiny-sweep.xml", one, "--set solver.duration=1s"));
+  EXPECT_EQ(other.code, 2) << other.output;
+  EXPECT_NE(other.output.find("plan.json: error: this directory holds a study made with other settings (fixed)"),
+            std::string::npos)
+      << other.output;
   for (const auto& d : {one, two, mpi}) fs::remove_all(d);
 }
 

@@ -240,3 +240,17 @@ TEST(Study, ScanFindsTheSmallestDerailingValueWhenTheLimitIsNotMonotonic) {
   EXPECT_LE(scanned.upper - scanned.lower, 0.05 + 1e-12);
   EXPECT_EQ(scanned.runs, 2 + 13 + 4);  // bounds, scan, 0.5 → 0.03125 in four halvings
 }
+
+TEST(Study, FilesAreResolvedAgainstTheStudyFileAndMustExist) {
+  const std::string dir = fs::path(write_study("files-probe", "")).parent_path().string();
+  std::ofstream(dir + "/a.dat") << "0 0\n0.01 0.1\n";
+  std::ofstream(dir + "/b.dat") << "0 0\n0.01 0.2\n";
+  const qs::Study s = qs::read_study(write_study("files",
+      "  <parameter name=\"record\" path=\"excitation.lateral.record.file\" files=\"a.dat, b.dat\"/>\n"));
+  ASSERT_EQ(qs::grid_size(s), 2);
+  EXPECT_EQ(qs::grid_values(s, 1)[0], (fs::path(dir) / "b.dat").string());
+  const std::string missing = error_of(write_study("nofile",
+      "  <parameter path=\"excitation.lateral.record.file\" files=\"a.dat, c.dat\"/>\n"));
+  EXPECT_NE(missing.find("nofile.xml:4: error: <parameter> attribute 'files': file"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("c.dat' not found"), std::string::npos) << missing;
+}
