@@ -65,6 +65,10 @@ int run_compare(const CompareCommand& c, const std::string& command_line) {
     std::printf("worst NRMS (bullet vs modal): lateral %.4g, vertical %.4g, roll %.4g, yaw %.4g\n",
                 compare::worst_nrms(cmp, ".y"), compare::worst_nrms(cmp, ".z"), compare::worst_nrms(cmp, ".roll"),
                 compare::worst_nrms(cmp, ".yaw"));
+    if (cmp.derailment_a >= 0 || cmp.derailment_b >= 0)
+      std::printf("after the window (where the runs part): lateral %.4g, vertical %.4g, roll %.4g, yaw %.4g\n",
+                  compare::worst_nrms(cmp, ".y", true), compare::worst_nrms(cmp, ".z", true),
+                  compare::worst_nrms(cmp, ".roll", true), compare::worst_nrms(cmp, ".yaw", true));
     std::printf("%-20s %10s %10s %10s\n", "first event", "modal [s]", "bullet [s]", "diff [s]");
     for (const auto& e : cmp.events) {
       if (e.time_a < 0 && e.time_b < 0) continue;

@@ -52,11 +52,19 @@ Comparison compare_runs(const solver::Simulation& a, const solver::Simulation& b
     ChannelDifference d;
     d.channel = channel.name;
     d.unit = channel.unit;
-    double sum = 0.0, lo = 0.0, hi = 0.0;
-    long n = 0;
+    double sum = 0.0, lo = 0.0, hi = 0.0, sum_after = 0.0, lo_after = 0.0, hi_after = 0.0;
+    long n = 0, n_after = 0;
     for (size_t r = 0; r < rows; ++r) {
-      if (ha.value(r, ta) > c.window_end + 1e-12) break;
       const double va = ha.value(r, ca), diff = hb.value(r, cb) - va;
+      if (ha.value(r, ta) > c.window_end + 1e-12) {
+        if (n_after == 0) lo_after = hi_after = va;
+        lo_after = std::min(lo_after, va);
+        hi_after = std::max(hi_after, va);
+        sum_after += diff * diff;
+        d.peak_difference_after = std::max(d.peak_difference_after, std::abs(diff));
+        ++n_after;
+        continue;
+      }
       if (n == 0) lo = hi = va;
       lo = std::min(lo, va);
       hi = std::max(hi, va);
@@ -67,6 +75,7 @@ Comparison compare_runs(const solver::Simulation& a, const solver::Simulation& b
     d.rms_difference = n ? std::sqrt(sum / n) : 0.0;
     d.range = hi - lo;
     d.nrms = d.range > kStill ? d.rms_difference / d.range : -1.0;
+    if (n_after > 0 && hi_after - lo_after > kStill) d.nrms_after = std::sqrt(sum_after / n_after) / (hi_after - lo_after);
     c.channels.push_back(d);
   }
   for (const char* kind : {"flange-contact", "wheel-lift", "derailment", "touch-down", "body-contact",
@@ -75,10 +84,10 @@ Comparison compare_runs(const solver::Simulation& a, const solver::Simulation& b
   return c;
 }
 
-double worst_nrms(const Comparison& c, const std::string& suffix) {
+double worst_nrms(const Comparison& c, const std::string& suffix, bool after) {
   double worst = -1.0;
   for (const auto& d : c.channels)
-    if (ends_with(d.channel, suffix)) worst = std::max(worst, d.nrms);
+    if (ends_with(d.channel, suffix)) worst = std::max(worst, after ? d.nrms_after : d.nrms);
   return worst;
 }
 
@@ -95,6 +104,8 @@ std::string comparison_json(const Comparison& c) {
                                                  : nlohmann::ordered_json();
   j["worst_nrms"] = {{"lateral", worst_nrms(c, ".y")}, {"vertical", worst_nrms(c, ".z")},
                      {"roll", worst_nrms(c, ".roll")}, {"yaw", worst_nrms(c, ".yaw")}};
+  j["worst_nrms_after_window"] = {{"lateral", worst_nrms(c, ".y", true)}, {"vertical", worst_nrms(c, ".z", true)},
+                                  {"roll", worst_nrms(c, ".roll", true)}, {"yaw", worst_nrms(c, ".yaw", true)}};
   nlohmann::ordered_json events = nlohmann::ordered_json::array();
   for (const auto& e : c.events)
     events.push_back({{"kind", e.kind},
@@ -110,7 +121,10 @@ std::string comparison_json(const Comparison& c) {
                         {"nrms", d.nrms >= 0 ? nlohmann::ordered_json(d.nrms) : nlohmann::ordered_json()},
                         {"rms_difference", d.rms_difference},
                         {"peak_difference", d.peak_difference},
-                        {"reference_range", d.range}});
+                        {"reference_range", d.range},
+                        {"nrms_after_window", d.nrms_after >= 0 ? nlohmann::ordered_json(d.nrms_after)
+                                                                : nlohmann::ordered_json()},
+                        {"peak_difference_after_window", d.peak_difference_after}});
   j["channels"] = channels;
   return j.dump(2) + "\n";
 }
@@ -118,11 +132,14 @@ std::string comparison_json(const Comparison& c) {
 std::string comparison_csv(const Comparison& c) {
   std::ostringstream s;
   s.precision(9);
-  s << "channel,unit,nrms,rms_difference,peak_difference,reference_range\n";
+  s << "channel,unit,nrms,rms_difference,peak_difference,reference_range,nrms_after_window,"
+       "peak_difference_after_window\n";
   for (const auto& d : c.channels) {
     s << d.channel << "," << d.unit << ",";
     if (d.nrms >= 0) s << d.nrms;
-    s << "," << d.rms_difference << "," << d.peak_difference << "," << d.range << "\n";
+    s << "," << d.rms_difference << "," << d.peak_difference << "," << d.range << ",";
+    if (d.nrms_after >= 0) s << d.nrms_after;
+    s << "," << d.peak_difference_after << "\n";
   }
   return s.str();
 }

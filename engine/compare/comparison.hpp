@@ -16,6 +16,9 @@ struct ChannelDifference {
   double range = 0.0;            ///< peak-to-peak of the reference (a) over the window
   /// rms_difference / range; negative when the reference does not move (range below `still`).
   double nrms = -1.0;
+  /// The same from the window's end to the end of the shorter run (after the
+  /// first derailment: where the runs part), −1 without samples or motion.
+  double nrms_after = -1.0, peak_difference_after = 0.0;
 };
 
 struct EventTimes {
@@ -43,6 +46,6 @@ std::string comparison_json(const Comparison& c);
 /// One row per channel: channel, unit, nrms, rms, peak, range.
 std::string comparison_csv(const Comparison& c);
 /// Worst NRMS among channels whose name ends with `suffix` (e.g. ".y", ".z"); −1 if none.
-double worst_nrms(const Comparison& c, const std::string& suffix);
+double worst_nrms(const Comparison& c, const std::string& suffix, bool after = false);
 
 }  // namespace quakerail::compare
