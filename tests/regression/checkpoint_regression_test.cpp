@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -56,17 +57,27 @@ int wait_exit_code(pid_t pid) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-/// Waits until the run is halfway through writing a checkpoint (the stalled
-/// temporary exists beside an earlier, complete checkpoint), then kills it.
-void kill_while_writing(pid_t pid, const fs::path& dir) {
+/// Waits until the run is halfway through writing a checkpoint — the summary
+/// names the checkpoint before it (at `previous` s) and the temporary beside it
+/// has stopped growing, stalled by the test hook — then kills it.
+void kill_while_writing(pid_t pid, const fs::path& dir, double previous) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  auto previous_written = [&] {
+    std::ifstream in(dir / "summary.json");
+    if (!in) return false;
+    const auto j = nlohmann::json::parse(in, nullptr, false);
+    return !j.is_discarded() && j.contains("checkpoint") && std::abs(j["checkpoint"]["time_s"].get<double>() - previous) < 1e-9;
+  };
   std::error_code e;
-  while (!(fs::exists(dir / "checkpoint.bin.tmp", e) && fs::file_size(dir / "checkpoint.bin.tmp", e) > 0 &&
-           fs::exists(dir / "checkpoint.bin", e))) {
+  std::uintmax_t size = 0;
+  for (;;) {
     ASSERT_LT(std::chrono::steady_clock::now(), deadline) << "no checkpoint write to interrupt";
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if (!previous_written()) continue;
+    const std::uintmax_t now = fs::file_size(dir / "checkpoint.bin.tmp", e);
+    if (!e && now > 0 && now == size) break;  // the stalled half-file
+    size = e ? 0 : now;
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the half-file is flushed, the writer asleep
   ASSERT_EQ(kill(pid, SIGKILL), 0);
   int status = 0;
   waitpid(pid, &status, 0);
@@ -90,7 +101,7 @@ TEST(CheckpointRegression, RunKilledMidWriteIsReadableAndResumesBitIdentical) {
   // Checkpoints at 0.5 s and 1 s; the third (1.5 s) is interrupted halfway.
   const fs::path dir = base / "interrupted";
   const pid_t pid = start_run(with({"--out", dir.string(), "--checkpoint-every", "0.5s"}), 3);
-  kill_while_writing(pid, dir);
+  kill_while_writing(pid, dir, 1.0);
 
   // Still readable: the summary says the run is incomplete and where it can be
   // resumed; the checkpoint it names is whole.
@@ -127,7 +138,7 @@ TEST(CheckpointRegression, ResumeRefusesAChangedSceneFile) {
   write_scene("300 km/h");
   const fs::path dir = base / "run";
   const pid_t pid = start_run({"run", scene.string(), "--quiet", "--out", dir.string(), "--checkpoint-every", "0.1s"}, 2);
-  kill_while_writing(pid, dir);
+  kill_while_writing(pid, dir, 0.1);
   write_scene("320 km/h");
   const std::string command = kBinary + " run --resume " + dir.string() + " --quiet 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
@@ -180,6 +191,32 @@ TEST(CheckpointRegression, RestoredSimulationContinuesBitIdentical) {
     for (size_t c = 0; c < a.channels().size(); ++c)
       ASSERT_EQ(a.value(r, static_cast<int>(c)), b.value(r, static_cast<int>(c))) << "row " << r << " channel " << c;
   EXPECT_EQ(whole.state().iterations, resumed.state().iterations);
+  fs::remove(path);
+}
+
+TEST(CheckpointRegression, FlexibleStructureModesAreSavedAndRestored) {
+  // The viaduct's modal coordinates follow the train's DOF in the state vectors.
+  const auto model = quakerail::solver::compile(quakerail::scene::read_scene(
+      kSource + "/scenes/viaduct-earthquake.xml", {{"solver.duration", "0.2 s"}}));
+  quakerail::solver::Simulation whole(model);
+  ASSERT_GT(whole.state().position.size(), model.train.dof_count);
+  whole.run();
+  const fs::path path = fs::temp_directory_path() / "quakerail-checkpoint-modes.bin";
+  {
+    quakerail::solver::Simulation first(model);
+    first.run({}, 0.1);
+    std::string buffer;
+    quakerail::solver::write_checkpoint(path.string(), first, {}, buffer);
+  }
+  quakerail::solver::Simulation resumed(model);
+  quakerail::solver::restore_checkpoint(path.string(), resumed);
+  resumed.run();
+  ASSERT_EQ(whole.history().rows(), resumed.history().rows());
+  for (size_t r = 0; r < whole.history().rows(); ++r)
+    for (size_t c = 0; c < whole.history().channels().size(); ++c)
+      ASSERT_EQ(whole.history().value(r, static_cast<int>(c)), resumed.history().value(r, static_cast<int>(c)))
+          << whole.history().channels()[c].name << " at row " << r;
+  EXPECT_TRUE(whole.state().position == resumed.state().position);
   fs::remove(path);
 }
 
