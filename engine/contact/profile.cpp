@@ -323,8 +323,10 @@ Profile read_simpack_profile(const std::string& path, double wheel_taping_line_f
     if (eq == std::string::npos) continue;  // block markers (header.begin, spline.end, ...)
     const std::string key = trim(t.substr(0, eq)), value = trim(t.substr(eq + 1));
     if (key == "type" && type < 0 && type_line == 0) {
-      type = static_cast<int>(parse_number(value, where, "a profile type 0 (rail) or 1 (wheel)"));
-      if (type != 0 && type != 1) throw InputError(where, "expected a profile type 0 (rail) or 1 (wheel), found '" + value + "'");
+      // Compared as a number first: a cast of 1e30 to int is undefined, and 0.5 is no type.
+      const double kind = parse_number(value, where, "a profile type 0 (rail) or 1 (wheel)");
+      if (kind != 0.0 && kind != 1.0) throw InputError(where, "expected a profile type 0 (rail) or 1 (wheel), found '" + value + "'");
+      type = static_cast<int>(kind);
       type_line = number;
     } else if (key == "units.len.f") {
       length_factor = parse_number(value, where, "a length unit factor");

@@ -228,14 +228,31 @@ const std::regex& unit_pattern() {
   return pattern;
 }
 
+// std::regex recurses once per character matched: on a very long line it
+// overflows the stack (found by fuzzing). Header facts sit in the first
+// characters of short lines, so only those are searched.
+constexpr std::size_t kHeaderScanLength = 400;
+
+std::string header_text(const std::string& text) {
+  return text.size() > kHeaderScanLength ? text.substr(0, kHeaderScanLength) : text;
+}
+
+/// A point count from a header (std::stol would throw out_of_range past 19 digits).
+long parse_count(const std::string& digits, const std::string& path, int line) {
+  if (digits.size() > 9)
+    throw InputError({path, line}, "header point count: expected at most 999999999 points, found " + digits);
+  return std::stol(digits);
+}
+
 void read_header_line(const std::string& path, const TextLine& line, HeaderFacts& facts) {
   std::smatch match;
-  if (!facts.count && std::regex_search(line.text, match, count_pattern())) {
+  const std::string text = header_text(line.text);
+  if (!facts.count && std::regex_search(text, match, count_pattern())) {
     const std::string digits = match[1].matched ? match[1].str() : match[2].str();
-    facts.count = std::stol(digits);
+    facts.count = parse_count(digits, path, line.number);
     facts.count_line = line.number;
   }
-  if (!facts.step && std::regex_search(line.text, match, step_pattern())) {
+  if (!facts.step && std::regex_search(text, match, step_pattern())) {
     const bool has_unit = match[2].matched;
     const std::string keyword = lowercase(match.str(0).substr(0, 2));
     if (has_unit || keyword == "dt") {
@@ -248,7 +265,7 @@ void read_header_line(const std::string& path, const TextLine& line, HeaderFacts
       }
     }
   }
-  if (!facts.unit_to_si && std::regex_search(line.text, match, unit_pattern())) {
+  if (!facts.unit_to_si && std::regex_search(text, match, unit_pattern())) {
     const std::string unit = lowercase(match[1].str());
     facts.unit_name = unit;
     if (unit == "g")
@@ -293,14 +310,15 @@ bool all_numeric(std::string_view text, std::vector<std::string_view>& tokens) {
 
 /// The PEER NGA .AT2 header line: "NPTS=  5590, DT=   .0050 SEC" (spellings vary:
 /// "NPTS = 5590 DT = 0.005", "5590   0.0050   NPTS, DT").
-bool parse_at2_header(const std::string& text, long& count, std::string& step_text) {
+bool parse_at2_header(const std::string& line, std::string& count_text, std::string& step_text) {
   static const std::regex keyed(R"(npts\s*[=:]?\s*([0-9]+)[\s,;]*dt\s*[=:]?\s*([-+]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:e[-+]?[0-9]+)?))",
                                 std::regex::icase);
   static const std::regex trailing(R"(^\s*([0-9]+)\s+([-+]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:e[-+]?[0-9]+)?)\s+npts\s*,?\s*dt)",
                                    std::regex::icase);
   std::smatch match;
+  const std::string text = header_text(line);
   if (std::regex_search(text, match, keyed) || std::regex_search(text, match, trailing)) {
-    count = std::stol(match[1].str());
+    count_text = match[1].str();
     step_text = match[2].str();
     return true;
   }
@@ -310,7 +328,7 @@ bool parse_at2_header(const std::string& text, long& count, std::string& step_te
 int find_at2_header(const std::vector<TextLine>& lines) {
   static const std::regex npts(R"(\bnpts\b)", std::regex::icase);
   for (std::size_t i = 0; i < lines.size() && i < 10; ++i)
-    if (std::regex_search(lines[i].text, npts)) return static_cast<int>(i);
+    if (std::regex_search(header_text(lines[i].text), npts)) return static_cast<int>(i);
   return -1;
 }
 
@@ -361,16 +379,15 @@ RecordSamples read_record_samples(const std::string& path, const RecordOptions& 
     if (at2_header < 0)
       throw InputError({path, std::min(4, last_line)},
                        "PEER .AT2 header: expected a line with NPTS= and DT= among the first lines, found none");
-    long count = 0;
-    std::string step_text;
+    std::string count_text, step_text;
     const TextLine& header = lines[static_cast<std::size_t>(at2_header)];
-    if (!parse_at2_header(header.text, count, step_text))
+    if (!parse_at2_header(header.text, count_text, step_text))
       throw InputError({path, header.number},
                        "PEER .AT2 header: expected 'NPTS= <count>, DT= <step>', found " + quoted(header.text));
     const auto step = parse_number(step_text);
     if (!step || !(*step > 0.0))
       throw InputError({path, header.number}, "PEER .AT2 header DT: expected a positive time step, found " + step_text);
-    facts.count = count;
+    facts.count = parse_count(count_text, path, header.number);
     facts.count_line = header.number;
     facts.step = *step;
     facts.step_line = header.number;

@@ -56,6 +56,43 @@ TEST(FuzzRegression, UndocumentedMeshFormatsAreRefusedBeforeAssimp) {
       << message;
 }
 
+TEST(FuzzRegression, VeryLongRecordHeaderLineIsReadNotAStackOverflow) {
+  // std::regex recursed once per character of a long header line (60 000 overflowed
+  // the stack under AddressSanitizer; two million do without it).
+  const fs::path path = fs::temp_directory_path() / "quakerail-long-header.dat";
+  std::ofstream(path) << "# 3 points at equal spacing of " << std::string(2000000, '0') << " sec\n0.1 0.2 0.3\n";
+  quakerail::excitation::RecordOptions options;
+  options.unit_to_si = 1.0;
+  options.step = 0.01;
+  const std::string message = error_of([&] { quakerail::excitation::read_record(path.string(), options); });
+  EXPECT_TRUE(message.empty() || message.find(": error: ") != std::string::npos) << message;
+  fs::remove(path);
+}
+
+TEST(FuzzRegression, HeaderPointCountBeyondLongIsAnInputError) {
+  // std::stol threw std::out_of_range (uncaught) for 20 digits.
+  quakerail::excitation::RecordOptions options;
+  options.unit_to_si = 1.0;
+  for (const char* name : {"count-beyond-long.dat", "npts-beyond-long.AT2"}) {
+    const std::string path = (kFindings / "record" / name).string();
+    const std::string message = error_of([&] { quakerail::excitation::read_record(path, options); });
+    EXPECT_NE(message.find("header point count: expected at most 999999999 points, found 99999999999999999999"),
+              std::string::npos)
+        << message;
+  }
+}
+
+TEST(FuzzRegression, ProfileTypeIsCheckedAsANumber) {
+  // static_cast<int>(1e30) is undefined behaviour, and 0.5 was taken as type 0 (rail).
+  for (const char* name : {"type-1e30.prw", "type-one-half.prw"}) {
+    const std::string path = (kFindings / "profile" / name).string();
+    const std::string message = error_of([&] { quakerail::contact::read_simpack_profile(path); });
+    EXPECT_NE(message.find(path + ":2: error: expected a profile type 0 (rail) or 1 (wheel), found '"),
+              std::string::npos)
+        << message;
+  }
+}
+
 TEST(FuzzRegression, EveryMeshFindingReadsOrFailsCleanly) {
   for (const fs::path& p : findings("mesh")) {
     SCOPED_TRACE(p.string());

@@ -1,0 +1,3 @@
+header.begin
+ type = 1e30
+header.end

@@ -1,0 +1,3 @@
+header.begin
+ type = 0.5
+header.end
