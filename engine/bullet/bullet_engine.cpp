@@ -94,6 +94,7 @@ struct BulletEngine::Impl {
   bool small_angle = false;
   Eigen::VectorXd previous_velocity;
   bool prepared = false;
+  bool started = false;  // bodies set from a state (a resumed run starts with step())
 
   explicit Impl(const Model& m) : model(m) {}
 
@@ -429,6 +430,7 @@ void BulletEngine::start(State& state, Scratch& scratch) {
     throw InputError({m.model.scene_file, 0}, "the bullet solver runs the train's DOF only");
   for (size_t b = 0; b < m.bodies.size(); ++b) m.write_body(b, state.position, state.velocity);
   m.prepare(state.time, state, scratch);
+  m.started = true;
   // Acceleration at the start: the applied forces over the masses (constraint rows
   // carry the contact force, which the rows' target reproduces at rest).
   state.acceleration.setZero();
@@ -466,6 +468,11 @@ void BulletEngine::generalised_force(const State& state, Scratch& scratch, Eigen
 solver::StepReport BulletEngine::step(State& state, Scratch& scratch) {
   Impl& m = *impl_;
   const double dt = m.model.solver.time_step;
+  if (!m.started) {  // a run resumed from a checkpoint: the bodies take its state
+    for (size_t b = 0; b < m.bodies.size(); ++b) m.write_body(b, state.position, state.velocity);
+    m.started = true;
+    m.prepared = false;
+  }
   if (!m.prepared || m.modes_changed(state)) m.prepare(state.time, state, scratch);
   m.previous_velocity = state.velocity;
   m.world.stepSimulation(dt, 0);  // one internal step of exactly dt

@@ -84,6 +84,10 @@ TEST(BulletEngineRegression, CompareWritesBothRunsAndTheComparison) {
 
 TEST(BulletEngineRegression, UnknownSolverIsBadInput) {
   EXPECT_EQ(run("run " + kSource + "/scenes/undisturbed.xml --solver rigid --quiet"), 2);
+  // A flexible structure is not coupled to the Bullet engine yet: refused as input.
+  const auto dir = std::filesystem::temp_directory_path() / "quakerail-bullet-structure";
+  EXPECT_EQ(run("run " + kSource + "/scenes/bridge-resonance.xml --solver bullet --quiet --out " + dir.string()), 2);
+  std::filesystem::remove_all(dir);
   EXPECT_EQ(run("check " + kSource + "/scenes/undisturbed.xml --set solver.method=rigid"), 2);
 }
 
