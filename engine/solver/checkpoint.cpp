@@ -330,7 +330,7 @@ struct CheckpointAccess {
     r.doubles(n.jacobian_.data(), static_cast<std::size_t>(n.jacobian_.size()), "the Jacobian");
     n.jacobian_level_ = level;
     n.jacobian_evaluations_ = evaluations;
-    if (level >= 0) n.newton_lu_.compute(n.jacobian_);
+    if (level >= 0) n.refactor_jacobian();
   }
 };
 

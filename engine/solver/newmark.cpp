@@ -51,7 +51,7 @@ NewmarkIntegrator::NewmarkIntegrator(Eigen::VectorXd mass_diagonal, Eigen::Matri
   x_iterate_ = v_iterate_ = a_iterate_ = x_previous_ = force_ = Eigen::VectorXd::Zero(n);
   residual_ = residual_perturbed_ = x_perturbed_ = v_perturbed_ = a_perturbed_ = newton_step_ = Eigen::VectorXd::Zero(n);
   jacobian_ = Eigen::MatrixXd::Zero(n, n);
-  newton_lu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(n);
+  newton_lu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(coupled_);
 }
 
 void NewmarkIntegrator::initial_acceleration(double t, const Eigen::VectorXd& x, const Eigen::VectorXd& v,
@@ -59,6 +59,8 @@ void NewmarkIntegrator::initial_acceleration(double t, const Eigen::VectorXd& x,
   force(t, settings_.time_step, x, v, force_);
   a = force_.cwiseQuotient(mass_);
 }
+
+void NewmarkIntegrator::refactor_jacobian() { newton_lu_.compute(jacobian_.topLeftCorner(coupled_, coupled_)); }
 
 StepReport NewmarkIntegrator::substep(int level, double t, Eigen::VectorXd& x, Eigen::VectorXd& v,
                                       Eigen::VectorXd& a, const ForceFunction& force) {
@@ -93,8 +95,18 @@ StepReport NewmarkIntegrator::substep(int level, double t, Eigen::VectorXd& x, E
       report.worst_dof = first_non_finite(residual_);
       return report;
     }
-    if (using_jacobian) newton_step_ = newton_lu_.solve(residual_);
-    else {
+    if (using_jacobian) {
+      // Block lower-triangular Jacobian: the coupled unknowns by LU, then the
+      // uncoupled ones (modes) from their rows with their reference diagonal.
+      newton_step_.head(coupled_) = newton_lu_.solve(residual_.head(coupled_));
+      if (n_uncoupled() > 0) {
+        newton_step_.tail(n_uncoupled()).noalias() =
+            residual_.tail(n_uncoupled()) -
+            jacobian_.bottomLeftCorner(n_uncoupled(), coupled_) * newton_step_.head(coupled_);
+        newton_step_.tail(n_uncoupled()) =
+            newton_step_.tail(n_uncoupled()).cwiseProduct(inverse_diagonal_[jacobian_level_]);
+      }
+    } else {
       newton_step_.head(coupled_) = factorised_[level].solve(residual_.head(coupled_));
       newton_step_.tail(n_uncoupled()) = residual_.tail(n_uncoupled()).cwiseProduct(inverse_diagonal_[level]);
     }
@@ -129,15 +141,20 @@ StepReport NewmarkIntegrator::substep(int level, double t, Eigen::VectorXd& x, E
     }
     if (++since_matrix_change >= settings_.fixed_point_iterations) {
       // Stalled: (re)compute the Jacobian at the current iterate.
-      const int n = static_cast<int>(x.size());
-      for (int j = 0; j < n; ++j) {
+      // Only the coupled unknowns' columns by differences: the uncoupled ones
+      // (modes) act on the others through the contact, whose effect on them is
+      // small against their inertia; their columns keep the reference diagonal.
+      for (int j = 0; j < coupled_; ++j) {
         const double h = 1e-8 * std::max(1.0, std::abs(x_iterate_[j]));
         x_perturbed_ = x_iterate_;
         x_perturbed_[j] += h;
         residual(x_perturbed_, residual_perturbed_);
         jacobian_.col(j) = (residual_perturbed_ - residual_) / h;
       }
-      newton_lu_.compute(jacobian_);
+      jacobian_.rightCols(n_uncoupled()).setZero();
+      jacobian_.bottomRightCorner(n_uncoupled(), n_uncoupled()).diagonal() = inverse_diagonal_[level].cwiseInverse();
+      jacobian_level_ = level;
+      refactor_jacobian();
       ++jacobian_evaluations_;
       jacobian_level_ = level;
       using_jacobian = true;

@@ -71,6 +71,7 @@ class NewmarkIntegrator {
   std::vector<Eigen::PartialPivLU<Eigen::MatrixXd>> factorised_;  // one per subdivision level (leading block)
   std::vector<Eigen::VectorXd> inverse_diagonal_;  // of the uncoupled trailing unknowns, per level
   int coupled_ = 0;  // unknowns in the factorised leading block
+  void refactor_jacobian();  ///< LU of the stored Jacobian's coupled block
   int n_uncoupled() const { return static_cast<int>(mass_.size()) - coupled_; }
   // Scratch, sized once.
   std::vector<Eigen::VectorXd> saved_x_, saved_v_, saved_a_;

@@ -340,6 +340,7 @@ std::shared_ptr<const FlexibleStructure> build_flexible_structure(const scene::N
         if (other.side == side && rail.start < other.end && other.start < rail.end)
           throw InputError(r.where, std::string("rail line: the ") + (side > 0 ? "left" : "right") +
                                         " rail overlaps another rail line of the same side");
+      rail.line.tabulate(out->basis);
       out->rails.push_back(std::move(rail));
     }
   }

@@ -5,6 +5,7 @@
 #include <Spectra/SymGEigsShiftSolver.h>
 #include <Spectra/MatOp/SparseSymMatProd.h>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -180,8 +181,53 @@ RailLine::RailLine(const StructureModel& model, const std::vector<int>& node_ids
   }
 }
 
+void RailLine::tabulate(const ModalBasis& basis) {
+  cubic_.clear();
+  const Eigen::Index m = basis.shapes.cols();
+  Eigen::MatrixXd v(3, m), d(3, m);
+  // Values at ξ = 0, 1/3, 2/3, 1 determine the cubic; the inverse Vandermonde
+  // matrix maps them to the coefficients.
+  Eigen::Matrix4d vandermonde;
+  for (int i = 0; i < 4; ++i)
+    for (int k = 0; k < 4; ++k) vandermonde(i, k) = std::pow(i / 3.0, k);
+  const Eigen::Matrix4d inverse = vandermonde.inverse();
+  for (std::size_t seg = 0; seg + 1 < cumulative_length_.size(); ++seg) {
+    const double a = cumulative_length_[seg], l = cumulative_length_[seg + 1] - a;
+    std::array<Eigen::MatrixXd, 4> samples;
+    for (int i = 0; i < 4; ++i) {
+      // Inside the segment (its ends would pick the neighbouring segment's
+      // formula, equal in value but not in slope for linear segments).
+      const double xi = std::clamp(i / 3.0, 1e-12, 1.0 - 1e-12);
+      element_rows(basis, a + xi * l, v, d);
+      samples[static_cast<std::size_t>(i)] = v;
+    }
+    Eigen::MatrixXd c = Eigen::MatrixXd::Zero(3, 4 * m);
+    for (int k = 0; k < 4; ++k)
+      for (int i = 0; i < 4; ++i) c.middleCols(k * m, m) += inverse(k, i) * samples[static_cast<std::size_t>(i)];
+    cubic_.push_back(std::move(c));
+  }
+}
+
 void RailLine::shape_rows(const ModalBasis& basis, double s, Eigen::Ref<Eigen::MatrixXd> value,
                           Eigen::Ref<Eigen::MatrixXd> slope) const {
+  if (cubic_.empty() || cubic_.front().cols() != 4 * basis.shapes.cols()) {
+    element_rows(basis, s, value, slope);
+    return;
+  }
+  s = std::clamp(s, 0.0, length());
+  std::size_t segment = static_cast<std::size_t>(
+      std::upper_bound(cumulative_length_.begin(), cumulative_length_.end(), s) - cumulative_length_.begin());
+  segment = std::clamp<std::size_t>(segment, 1, frames_.size()) - 1;
+  const double l = cumulative_length_[segment + 1] - cumulative_length_[segment];
+  const double xi = (s - cumulative_length_[segment]) / l;
+  const Eigen::MatrixXd& c = cubic_[segment];
+  const Eigen::Index m = basis.shapes.cols();
+  value = c.middleCols(0, m) + xi * (c.middleCols(m, m) + xi * (c.middleCols(2 * m, m) + xi * c.middleCols(3 * m, m)));
+  slope = (c.middleCols(m, m) + xi * (2.0 * c.middleCols(2 * m, m) + 3.0 * xi * c.middleCols(3 * m, m))) / l;
+}
+
+void RailLine::element_rows(const ModalBasis& basis, double s, Eigen::Ref<Eigen::MatrixXd> value,
+                            Eigen::Ref<Eigen::MatrixXd> slope) const {
   s = std::clamp(s, 0.0, length());
   std::size_t segment = static_cast<std::size_t>(
       std::upper_bound(cumulative_length_.begin(), cumulative_length_.end(), s) - cumulative_length_.begin());

@@ -108,8 +108,16 @@ class RailLine {
   /// moving at speed V changes at the rate rows·q̇ + V·slope·q).
   void shape_rows(const ModalBasis& basis, double s, Eigen::Ref<Eigen::MatrixXd> value,
                   Eigen::Ref<Eigen::MatrixXd> slope) const;
+  /// Precomputes, per segment, the rows as a cubic in the local coordinate (they
+  /// are exactly one: Hermite or linear shape functions times constants), so that
+  /// shape_rows costs 4 multiply-adds per entry instead of the element
+  /// kinematics. Only for this basis (shape_rows checks the mode count).
+  void tabulate(const ModalBasis& basis);
 
  private:
+  void element_rows(const ModalBasis& basis, double s, Eigen::Ref<Eigen::MatrixXd> value,
+                    Eigen::Ref<Eigen::MatrixXd> slope) const;
+  std::vector<Eigen::MatrixXd> cubic_;  ///< per segment [C0 C1 C2 C3] (3 × 4·modes), after tabulate()
   std::vector<int> node_indices_;
   std::vector<double> cumulative_length_;
   std::vector<Eigen::Matrix3d> frames_;  ///< R_SL per segment

@@ -10,6 +10,7 @@
 
 #include <ctime>
 #include <string>
+#include <vector>
 
 #include "scene/document.hpp"
 #include "solver/model.hpp"
@@ -19,11 +20,13 @@ namespace qs = quakerail::solver;
 
 namespace {
 
-void run_scene(benchmark::State& state, const std::string& scene_file) {
+void run_scene(benchmark::State& state, const std::string& scene_file,
+               std::vector<quakerail::scene::Override> more = {}) {
   const double duration = static_cast<double>(state.range(0));
-  const quakerail::scene::Node scene = quakerail::scene::read_scene(
-      std::string(QUAKERAIL_SOURCE_DIR) + "/scenes/" + scene_file,
-      {{"solver.duration", std::to_string(duration) + " s"}, {"solver.time-step", "1e-4 s"}});
+  more.push_back({"solver.duration", std::to_string(duration) + " s"});
+  more.push_back({"solver.time-step", "1e-4 s"});
+  const quakerail::scene::Node scene =
+      quakerail::scene::read_scene(std::string(QUAKERAIL_SOURCE_DIR) + "/scenes/" + scene_file, more);
   const qs::Model model = qs::compile(scene);
   double simulated = 0.0, wall = 0.0, cpu = 0.0;
   long steps = 0, iterations = 0, subdivided = 0;
@@ -55,6 +58,7 @@ void run_scene(benchmark::State& state, const std::string& scene_file) {
   state.counters["subdivided_steps"] = static_cast<double>(subdivided) / std::max<long>(1, state.iterations());
   state.counters["derailed"] = derailed ? 1 : 0;
   state.counters["dof"] = model.train.dof_count;
+  state.counters["modes"] = model.mode_count();
 }
 
 void BM_RunPaperExcitation(benchmark::State& state) { run_scene(state, "paper-excitation-stiff.xml"); }
@@ -63,5 +67,12 @@ void BM_RunUndisturbed(benchmark::State& state) { run_scene(state, "undisturbed.
 }  // namespace
 
 // 2 s: the first two waves (flange contact, wheel lift); 5 s: the whole excitation.
+// One car on the 300 m viaduct (paper excitation), 200 and 20 structure modes.
+void BM_RunViaduct200Modes(benchmark::State& state) { run_scene(state, "paper-excitation-viaduct.xml"); }
+void BM_RunViaduct20Modes(benchmark::State& state) {
+  run_scene(state, "paper-excitation-viaduct.xml", {{"structure.modes", "20"}});
+}
+BENCHMARK(BM_RunViaduct200Modes)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_RunViaduct20Modes)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 BENCHMARK(BM_RunPaperExcitation)->Arg(2)->Arg(5)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 BENCHMARK(BM_RunUndisturbed)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
