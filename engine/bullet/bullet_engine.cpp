@@ -431,8 +431,7 @@ void BulletEngine::start(State& state, Scratch& scratch) {
   for (size_t b = 0; b < m.bodies.size(); ++b) m.write_body(b, state.position, state.velocity);
   m.prepare(state.time, state, scratch);
   m.started = true;
-  // Acceleration at the start: the applied forces over the masses (constraint rows
-  // carry the contact force, which the rows' target reproduces at rest).
+  // The engine needs no start acceleration; after each step it is (v1 − v0)/dt.
   state.acceleration.setZero();
 }
 
