@@ -82,6 +82,27 @@ TEST(BulletEngineRegression, CompareWritesBothRunsAndTheComparison) {
   std::filesystem::remove_all(dir);
 }
 
+// The bounds on the paper's excitation (docs/validation.md G): before
+// the first derailment the body displacements agree within 2 % NRMS and the
+// derailment times within 0.05 s.
+TEST(BulletEngineRegression, PaperExcitationAgreesWithTheModalSolverUntilDerailment) {
+  const auto dir = std::filesystem::temp_directory_path() / "quakerail-compare-paper";
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(run("compare " + kSource + "/scenes/paper-excitation-stiff.xml --quiet --out " + dir.string() +
+                " --set solver.duration=1.8s"),
+            0);
+  const auto cmp = nlohmann::json::parse(read_all(dir / "compare.json"));
+  ASSERT_TRUE(cmp["first_derailment_s"]["modal"].is_number());
+  ASSERT_TRUE(cmp["first_derailment_s"]["bullet"].is_number());
+  EXPECT_LT(std::abs(cmp["derailment_time_difference_s"].get<double>()), 0.05);
+  EXPECT_LT(cmp["worst_nrms"]["lateral"].get<double>(), 0.02);
+  EXPECT_LT(cmp["worst_nrms"]["vertical"].get<double>(), 0.02);
+  std::printf("paper excitation: derailment %.4f s (modal) / %.4f s (bullet), worst NRMS lateral %.4f, vertical %.4f\n",
+              cmp["first_derailment_s"]["modal"].get<double>(), cmp["first_derailment_s"]["bullet"].get<double>(),
+              cmp["worst_nrms"]["lateral"].get<double>(), cmp["worst_nrms"]["vertical"].get<double>());
+  std::filesystem::remove_all(dir);
+}
+
 TEST(BulletEngineRegression, UnknownSolverIsBadInput) {
   EXPECT_EQ(run("run " + kSource + "/scenes/undisturbed.xml --solver rigid --quiet"), 2);
   // A flexible structure is not coupled to the Bullet engine yet: refused as input.
