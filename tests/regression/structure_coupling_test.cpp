@@ -113,3 +113,45 @@ TEST(StructureCoupling, StiffStructureIsTheRigidLimit) {
     EXPECT_LT(difference, 1e-3 * scale) << channel;
   }
 }
+
+// A nonlinear spring in a coupled run: a bilinear lateral bearing at the C4
+// girder's midspan (k0 = 50 MN/m, f_y = 20 kN, r = 0.05) under a lateral sine at
+// the girder's lateral frequency. Its force stays on the bilinear envelope
+// |f| ≤ f_y + r k0 (|d| − d_y) (kinematic hardening: within 2 f_y of the
+// skeleton's other branch), it yields, and the loops dissipate energy.
+TEST(StructureCoupling, NonlinearSpringYieldsOnItsEnvelopeAndDissipates) {
+  const auto model = compile_text(R"(
+  <train speed="100 km/h" start="-500 m"><car/></train>
+  <track/>
+  <structure kind="modal" modes="8" damping="0.01">
+    <girder-bridge span="25 m" elements="20" depth="1 m"/>
+    <nonlinear-spring nodes="11" dof="uy" law="bilinear" stiffness="50 MN/m" yield-force="20 kN" post-yield-ratio="0.05"/>
+  </structure>
+  <excitation><lateral><sine frequency="12 Hz" amplitude="3 m/s^2" waves="12"/></lateral></excitation>
+  <solver duration="1.2 s"/>
+  <output rate="10000 Hz" channels="structure"/>
+)");
+  ASSERT_TRUE(model.structure);
+  ASSERT_EQ(model.structure->springs.size(), 1u);
+  quakerail::solver::Simulation simulation(model);
+  const auto result = simulation.run();
+  ASSERT_EQ(result.status, quakerail::solver::RunStatus::Completed) << result.message;
+  const auto& h = simulation.history();
+  const int cd = h.channel_index("structure.spring1.deformation"), cf = h.channel_index("structure.spring1.force");
+  ASSERT_GE(cd, 0);
+  ASSERT_GE(cf, 0);
+  const double k0 = 50e6, fy = 20e3, r = 0.05, dy = fy / k0;
+  double peak_force = 0.0, dissipated = 0.0, worst_excess = 0.0;
+  for (size_t i = 1; i < h.rows(); ++i) {
+    const double d = h.value(i, cd), f = h.value(i, cf);
+    peak_force = std::max(peak_force, std::abs(f));
+    const double envelope = fy + r * k0 * std::max(0.0, std::abs(d) - dy);
+    worst_excess = std::max(worst_excess, std::abs(f) - envelope);
+    dissipated += 0.5 * (f + h.value(i - 1, cf)) * (d - h.value(i - 1, cd));
+  }
+  std::printf("[coupling] bilinear bearing: peak force %.1f kN (f_y 20), envelope excess %.3g N, dissipated %.1f J\n",
+              1e-3 * peak_force, worst_excess, dissipated);
+  EXPECT_GT(peak_force, 1.02 * fy);          // it yielded and hardened
+  EXPECT_LT(worst_excess, 1e-6 * fy);        // never outside the bilinear envelope
+  EXPECT_GT(dissipated, 0.0);                // hysteresis loops take energy out
+}
