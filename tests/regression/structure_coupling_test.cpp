@@ -155,3 +155,28 @@ TEST(StructureCoupling, NonlinearSpringYieldsOnItsEnvelopeAndDissipates) {
   EXPECT_LT(worst_excess, 1e-6 * fy);        // never outside the bilinear envelope
   EXPECT_GT(dissipated, 0.0);                // hysteresis loops take energy out
 }
+
+// The paper's excitation on the flexible 300 m viaduct (scene as shipped, cut to
+// 2 s): the rails move with the deck (millimetres laterally), the run completes,
+// and the car derails as on the stiff structure (at 1.54 s there).
+TEST(StructureCoupling, PaperExcitationOnTheViaductDerails) {
+  const auto scene = quakerail::scene::read_scene(kSource + "/scenes/paper-excitation-viaduct.xml",
+                                                  {{"solver.duration", "2 s"}});
+  const auto model = quakerail::solver::compile(scene);
+  ASSERT_TRUE(model.structure);
+  EXPECT_EQ(model.mode_count(), 200);
+  EXPECT_EQ(model.structure->rails.size(), 20u);  // ten blocks, two rails each
+  quakerail::solver::Simulation simulation(model);
+  const auto result = simulation.run();
+  ASSERT_EQ(result.status, quakerail::solver::RunStatus::Completed) << result.message;
+  double first = -1.0;
+  for (const auto& e : simulation.events())
+    if (e.kind == "derailment" && first < 0) first = e.time;
+  const double rail_y = peak_abs(simulation, "car1.wheelset1.left.rail-y");
+  const double deck_y = peak_abs(simulation, "structure.deck-block1.uy");
+  std::printf("[coupling] viaduct: first derailment %.4f s, peak rail-y %.2f mm, deck block 1 uy %.2f mm\n", first,
+              1e3 * rail_y, 1e3 * deck_y);
+  EXPECT_GT(first, 0.0);
+  EXPECT_GT(rail_y, 1e-3);
+  EXPECT_GT(deck_y, 1e-3);
+}
