@@ -2,6 +2,7 @@
 
 #include <btBulletDynamicsCommon.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -90,6 +91,15 @@ struct BulletEngine::Impl {
   std::vector<btVector3> nominal;  // nominal centre of mass per body (world)
   std::vector<std::unique_ptr<WheelRailConstraint>> wheel_constraints;
   std::vector<solver::WheelMode> prepared_modes;
+  struct Tangent {
+    double kzz = 0, czz = 0, kyy = 0, cyy = 0;
+    double stiffness_ratio = 0;  // s = dt·(k·dt + c)·A of the stiffer row (implicit from 1)
+    int age = 0;                 // steps since computed, 0: never
+    solver::WheelMode mode = solver::WheelMode::OnRail;
+    bool in_contact = false, flange = false;
+  };
+  static constexpr int kTangentRefresh = 10;
+  std::vector<Tangent> tangents;
   Eigen::VectorXd generalised_load;  // small-angle suspension and car body – structure contact
   bool small_angle = false;
   Eigen::VectorXd previous_velocity;
@@ -289,10 +299,21 @@ struct BulletEngine::Impl {
       contact_law(mode, k, f);
 
       // Tangents by finite differences of the same law (restoring positive).
+      // They only decide how implicit the rows are (none while far from the
+      // stability limit), so while a wheel's rows stay far below it and its
+      // contact state does not change they are refreshed every few steps only:
+      // the result is the same, four law evaluations fewer.
+      Tangent& tangent = tangents[w];
+      const bool reuse = tangent.age > 0 && tangent.age < kTangentRefresh && tangent.stiffness_ratio < 0.1 &&
+                         tangent.mode == mode && tangent.in_contact == f.in_contact &&
+                         tangent.flange == f.flange_contact;
       contact::WheelRailForces p;
       contact::WheelRailKinematics kp = k;
       double kzz = 0, czz = 0, kyy = 0, cyy = 0;
-      if (f.in_contact) {
+      if (reuse) {
+        kzz = tangent.kzz, czz = tangent.czz, kyy = tangent.kyy, cyy = tangent.cyy;
+        ++tangent.age;
+      } else if (f.in_contact) {
         kp.d_z = k.d_z + kPositionStep;
         contact_law(mode, kp, p);
         kzz = -(p.vertical - f.vertical) / kPositionStep;
@@ -318,8 +339,13 @@ struct BulletEngine::Impl {
       c.row_count = 0;
       const double fy = s * f.lateral, fz = f.vertical;
       const btVector3 ey(0, 1, 0), ez(0, 0, 1);
-      const SoftRow ry = soft_row(fy, kyy, cyy, rate.y(), dt, implicitness(kyy, cyy, dt, row_inverse_mass(rb, ey, arm)));
-      const SoftRow rz = soft_row(fz, kzz, czz, rate.z(), dt, implicitness(kzz, czz, dt, row_inverse_mass(rb, ez, arm)));
+      const double ay = row_inverse_mass(rb, ey, arm), az = row_inverse_mass(rb, ez, arm);
+      if (!reuse)
+        tangent = {kzz, czz, kyy, cyy,
+                   std::max(dt * (kyy * dt + cyy) * ay, dt * (kzz * dt + czz) * az),
+                   1, mode, f.in_contact, f.flange_contact};
+      const SoftRow ry = soft_row(fy, kyy, cyy, rate.y(), dt, implicitness(kyy, cyy, dt, ay));
+      const SoftRow rz = soft_row(fz, kzz, czz, rate.z(), dt, implicitness(kzz, czz, dt, az));
       if (rz.active) c.rows[c.row_count++] = {btVector3(0, 0, 1), rz, 0.0, SIMD_INFINITY};  // no adhesion
       else apply_force(rb, btVector3(0, 0, fz), point);
       if (ry.active) c.rows[c.row_count++] = {btVector3(0, 1, 0), ry, -SIMD_INFINITY, SIMD_INFINITY};
@@ -413,6 +439,7 @@ BulletEngine::BulletEngine(const Model& model) : impl_(std::make_unique<Impl>(mo
     m.wheel_constraints.push_back(std::move(c));
   }
   m.prepared_modes.assign(train.wheels.size(), solver::WheelMode::OnRail);
+  m.tangents.assign(train.wheels.size(), Impl::Tangent{});
   m.generalised_load = Eigen::VectorXd::Zero(model.dof_count());
   m.small_angle = model.solver.bullet_kinematics != "large-rotation";
   m.previous_velocity = Eigen::VectorXd::Zero(model.dof_count());
