@@ -80,7 +80,7 @@ void check_ply_header(const std::string& path) {
 
 }  // namespace
 
-TriangleMesh load_mesh(const std::string& path, const MeshLoadOptions& options) {
+static void check_mesh_file(const std::string& path, double scale) {
   const SourceLocation where{path, 0};
   std::error_code error;
   if (!std::filesystem::exists(path, error))
@@ -91,8 +91,8 @@ TriangleMesh load_mesh(const std::string& path, const MeshLoadOptions& options) 
     throw InputError(where, "mesh file: expected a readable file, found one that cannot be opened");
   if (std::filesystem::file_size(path, error) == 0)
     throw InputError(where, "empty mesh: expected triangles, found an empty file");
-  if (!(options.scale > 0.0) || !std::isfinite(options.scale))
-    throw InputError(where, "mesh scale: expected a positive factor, found " + std::to_string(options.scale));
+  if (!(scale > 0.0) || !std::isfinite(scale))
+    throw InputError(where, "mesh scale: expected a positive factor, found " + std::to_string(scale));
 
   // Only the formats we document: assimp's other importers are not needed and
   // some abort on malformed files (the OFF reader, found by fuzzing).
@@ -102,6 +102,12 @@ TriangleMesh load_mesh(const std::string& path, const MeshLoadOptions& options) 
     throw InputError(where, "mesh file: expected an OBJ, STL, PLY or glTF file (.obj, .stl, .ply, .gltf, .glb), found '" +
                                 (extension.empty() ? std::string("no extension") : extension) + "'");
   check_ply_header(path);
+
+}
+
+TriangleMesh load_mesh(const std::string& path, const MeshLoadOptions& options) {
+  const SourceLocation where{path, 0};
+  check_mesh_file(path, options.scale);
 
   Assimp::Importer importer;
   importer.SetPropertyFloat(AI_CONFIG_PP_GSN_MAX_SMOOTHING_ANGLE, static_cast<float>(options.crease_angle_deg));
@@ -154,6 +160,40 @@ TriangleMesh load_mesh(const std::string& path, const MeshLoadOptions& options) 
     for (std::size_t i = 0; i < mesh.normals.size(); ++i)
       if (mesh.normals[i].isZero()) mesh.normals[i] = with_normals.normals[i];
   }
+  return mesh;
+}
+
+}  // namespace quakerail::geometry
+
+namespace quakerail::geometry {
+
+PolygonMesh load_polygon_mesh(const std::string& path, double scale) {
+  const SourceLocation where{path, 0};
+  check_mesh_file(path, scale);
+  Assimp::Importer importer;
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  // No triangulation: the faces are kept as written (quadrangles become shells).
+  const unsigned flags = aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices | aiProcess_SortByPType |
+                         aiProcess_ValidateDataStructure;
+  const aiScene* scene = importer.ReadFile(path, flags);
+  if (scene == nullptr)
+    throw InputError(where, std::string("mesh file: expected a mesh assimp can read (OBJ, STL, glTF, PLY), found an "
+                                        "unreadable file (") + importer.GetErrorString() + ")");
+  PolygonMesh mesh;
+  mesh.source = path;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* part = scene->mMeshes[m];
+    const int offset = static_cast<int>(mesh.vertices.size());
+    for (unsigned i = 0; i < part->mNumVertices; ++i)
+      mesh.vertices.emplace_back(scale * part->mVertices[i].x, scale * part->mVertices[i].y, scale * part->mVertices[i].z);
+    for (unsigned f = 0; f < part->mNumFaces; ++f) {
+      const aiFace& face = part->mFaces[f];
+      std::vector<int> indices;
+      for (unsigned k = 0; k < face.mNumIndices; ++k) indices.push_back(offset + static_cast<int>(face.mIndices[k]));
+      if (indices.size() >= 3) mesh.faces.push_back(std::move(indices));
+    }
+  }
+  if (mesh.faces.empty()) throw InputError(where, "mesh file: expected faces, found none");
   return mesh;
 }
 

@@ -28,6 +28,19 @@ struct TriangleMesh {
   double area() const;
 };
 
+/// A mesh with its faces as written (any number of vertices per face), for
+/// finite elements made from a surface mesh (quadrangles → shells).
+struct PolygonMesh {
+  std::vector<Eigen::Vector3d> vertices;  ///< m
+  std::vector<std::vector<int>> faces;    ///< vertex indices per face
+  std::string source;
+};
+
+/// Loads the faces of every mesh in the file without triangulating them
+/// (identical vertices joined, node transforms applied). Same checks and
+/// errors as load_mesh.
+PolygonMesh load_polygon_mesh(const std::string& path, double scale = 1.0);
+
 struct MeshLoadOptions {
   double scale = 1.0;  ///< factor from the file's length unit to m (0.001 for a file in mm)
   /// Vertex normals are averaged across an edge only where the faces meet at

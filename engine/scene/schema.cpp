@@ -345,7 +345,7 @@ std::vector<ElementSpec> build_schema() {
                 positive("rail-joint-length", dim::length, "1 m",
                          "The continuous rail passes from one rail line to the next (a joint between viaduct "
                          "blocks) or to the rigid ground (an abutment) smoothly over ± this length.")},
-               {{"contact-surface", 0, -1}, {"girder-bridge", 0, 1}, {"viaduct", 0, 1},   {"gmsh", 0, -1},
+               {{"contact-surface", 0, -1}, {"girder-bridge", 0, 1}, {"viaduct", 0, 1},   {"gmsh", 0, -1}, {"surface-mesh", 0, -1},
                 {"material", 0, -1},        {"beam-section", 0, -1}, {"shell-section", 0, -1}, {"node", 0, -1},
                 {"truss", 0, -1},           {"beam", 0, -1},         {"shell", 0, -1},     {"solid", 0, -1},
                 {"mass", 0, -1},            {"link", 0, -1},         {"nonlinear-spring", 0, -1},
@@ -400,6 +400,19 @@ std::vector<ElementSpec> build_schema() {
                 text("beam-section", "", "Section of the line elements (required when there are any)."),
                 text("shell-section", "", "Section of the quadrangles (required when there are any)."),
                 integer("id-offset", "0", "Added to the file's node ids.", 0, 1e9),
+                quantity("x", dim::length, "0 m", "Translation."),
+                quantity("y", dim::length, "0 m", "Translation."),
+                quantity("z", dim::length, "0 m", "Translation.")},
+               {}});
+  s.push_back({"surface-mesh",
+               "Shell elements from a surface mesh read through assimp (OBJ, STL, PLY, glTF): one node per "
+               "(joined) vertex, numbered id-offset + 1, 2, … in the order the faces first use them (not "
+               "necessarily the file's vertex order: check with `quakerail modes`' VTK output), one shell per "
+               "quadrangle (other faces are an error); translated by (x, y, z) after scaling.",
+               {path("file", "The mesh file.", true), text("material", "", "Material of the shells.", true),
+                text("section", "", "Shell section.", true),
+                integer("id-offset", "0", "Node ids start after this.", 0, 1e9),
+                positive("scale", dim::none, "1", "Factor from the file's unit to m."),
                 quantity("x", dim::length, "0 m", "Translation."),
                 quantity("y", dim::length, "0 m", "Translation."),
                 quantity("z", dim::length, "0 m", "Translation.")},

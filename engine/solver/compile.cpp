@@ -149,7 +149,7 @@ Model compile(const scene::Node& scene) {
   if (const scene::Node* st = scene.child("structure"); st && st->text("kind") == "modal")
     m.structure = structure::build_flexible_structure(*st, m.train.half_spacing);
   else if (st)
-    for (const char* only_modal : {"girder-bridge", "viaduct", "gmsh", "node", "rail-line", "monitor"})
+    for (const char* only_modal : {"girder-bridge", "viaduct", "gmsh", "surface-mesh", "node", "rail-line", "monitor"})
       if (const scene::Node* c = st->child(only_modal))
         throw c->error(std::string("<") + only_modal + "> belongs to a flexible structure: expected <structure "
                        "kind=\"modal\">, found kind=\"" + st->text("kind") + "\"");

@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "geometry/triangle_mesh.hpp"
 #include "structure/generators.hpp"
 #include "structure/gmsh.hpp"
 
@@ -156,6 +157,21 @@ ParsedStructure parse(const scene::Node& s, double b) {
     o.translation = {n->number("x"), n->number("y"), n->number("z")};
     o.where = n->where();
     read_gmsh(n->path("file"), o, m);
+  }
+  for (const scene::Node* n : s.children("surface-mesh")) {
+    const geometry::PolygonMesh mesh = geometry::load_polygon_mesh(n->path("file"), n->number("scale"));
+    const Eigen::Vector3d shift(n->number("x"), n->number("y"), n->number("z"));
+    const int first = n->integer("id-offset") + 1;
+    for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
+      m.add_node(first + static_cast<int>(i), mesh.vertices[i] + shift, n->where());
+    for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+      const auto& face = mesh.faces[f];
+      if (face.size() != 4)
+        throw n->error("file", "face " + std::to_string(f + 1) + " of '" + mesh.source + "' has " +
+                                   std::to_string(face.size()) + " vertices: expected quadrangles (one shell each)");
+      m.add_shell({{first + face[0], first + face[1], first + face[2], first + face[3]}, n->text("material"),
+                   n->text("section"), n->where()});
+    }
   }
   for (const scene::Node* n : s.children("node"))
     m.add_node(n->integer("id"), {n->number("x"), n->number("y"), n->number("z")}, n->where());

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <string>
@@ -181,4 +182,46 @@ TEST(StructureModesCommand, WritesFrequenciesAndShapesOfTheSceneStructure) {
   ASSERT_NE(std::fgets(header, sizeof header, vtk), nullptr);
   std::fclose(vtk);
   EXPECT_EQ(std::string(header).rfind("# vtk DataFile", 0), 0u) << header;
+}
+
+TEST(StructureSurfaceMesh, QuadrangleMeshBecomesShells) {
+  // A 10 m × 2 m OBJ of 5 × 2 quadrangles, clamped along y = −1 m (a cantilever
+  // plate along the track) with a rail line along its far edge: it builds, the
+  // shells are the file's faces and the lowest mode is finite.
+  const auto scene_with = [&](const std::string& rail_line) {
+    return R"(<?xml version="1.0"?>
+<scene name="surface">
+  <include file=")" + kSource + R"(/scenes/vehicles/shinkansen.xml"/>
+  <train speed="100 km/h" start="-200 m"><car/></train>
+  <track/>
+  <structure kind="modal" modes="4">
+    <material name="steel" youngs-modulus="210 GPa" density="7850 kg/m^3"/>
+    <shell-section name="plate" thickness="0.05 m"/>
+    <surface-mesh file=")" + kData + R"(deck-plate.obj" material="steel" section="plate" z="-0.5 m"/>
+    <support plane="y" at="-1 m"/>
+    )" + rail_line + R"(
+  </structure>
+</scene>
+)";
+  };
+  // The node ids follow assimp's vertex order: find the far edge's by position.
+  const quakerail::scene::Node probe = quakerail::scene::read_scene_text(scene_with(""), "surface.xml");
+  const qs::StructureModel model = qs::structure_model_from_scene(*probe.child("structure"), 0.75);
+  EXPECT_EQ(model.nodes.size(), 18u);
+  EXPECT_EQ(model.shells.size(), 10u);
+  std::vector<std::pair<double, int>> edge;
+  for (const auto& node : model.nodes) {
+    EXPECT_NEAR(node.position.z(), -0.5, 1e-12);
+    if (std::abs(node.position.y() - 1.0) < 1e-9) edge.emplace_back(node.position.x(), node.id);
+  }
+  ASSERT_EQ(edge.size(), 6u);
+  std::sort(edge.begin(), edge.end());
+  std::string ids;
+  for (const auto& [x, id] : edge) ids += std::to_string(id) + " ";
+  const quakerail::scene::Node scene = quakerail::scene::read_scene_text(
+      scene_with("<rail-line nodes=\"" + ids + "\" side=\"left\" offset-z=\"0.5 m\"/>"), "surface.xml");
+  const auto structure = qs::build_flexible_structure(*scene.child("structure"), 0.75);
+  EXPECT_GT(structure->basis.frequencies(0), 0.0);
+  ASSERT_EQ(structure->rails.size(), 1u);
+  EXPECT_NEAR(structure->rails[0].end - structure->rails[0].start, 10.0, 1e-9);
 }
