@@ -9,6 +9,7 @@
 #include "bullet/soft_row.hpp"
 #include "common/error.hpp"
 #include "contact/post_derailment.hpp"
+#include "structure/flexible_structure.hpp"
 
 namespace quakerail::bullet {
 
@@ -408,7 +409,7 @@ struct BulletEngine::Impl {
 BulletEngine::BulletEngine(const Model& model) : impl_(std::make_unique<Impl>(model)) {
   Impl& m = *impl_;
   if (model.structure)
-    throw InputError({model.scene_file, 0},
+    throw InputError(model.structure->model.where,  // the <structure> element
                      "the bullet solver does not couple a flexible structure yet: expected a rigid structure or "
                      "<solver method=\"modal\">");
   const vehicle::TrainModel& train = model.train;
