@@ -1,5 +1,6 @@
 #include "output/run_directory.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -7,6 +8,7 @@
 
 #include "bodycontact/body_contact.hpp"
 #include "common/constants.hpp"
+#include "structure/flexible_structure.hpp"
 
 namespace quakerail::output {
 
@@ -71,6 +73,20 @@ std::string summary_json(const solver::Simulation& sim, const solver::RunResult&
                                    ".lateral-force"}))
     peaks.push_back({{"channel", p.channel}, {"unit", p.unit}, {"value", p.value}, {"time_s", p.time}});
   j["peaks"] = peaks;
+  // Flexible structure: its modes and the peaks of what it records.
+  if (m.structure) {
+    const auto& basis = m.structure->basis;
+    json frequencies = json::array();
+    for (int i = 0; i < std::min(basis.mode_count(), 10); ++i) frequencies.push_back(basis.frequencies(i));
+    json structure_peaks = json::array();
+    for (const auto& p : sim.peaks({".uy", ".uz", ".ay", ".az", ".rail-y", ".rail-z", ".deformation", ".force"}))
+      if (p.channel.rfind("structure.", 0) == 0 || p.channel.find(".rail-") != std::string::npos)
+        structure_peaks.push_back({{"channel", p.channel}, {"unit", p.unit}, {"value", p.value}, {"time_s", p.time}});
+    j["structure"] = {{"modes", basis.mode_count()},
+                      {"equations", basis.dofs.equation_count},
+                      {"lowest_frequencies_hz", frequencies},
+                      {"peaks", structure_peaks}};
+  }
   // Car body – structure contact: the largest F_C per censor point over every step.
   if (m.body_contact) {
     json points = json::array();

@@ -6,6 +6,9 @@
 #include <cmath>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
+#include "output/run_directory.hpp"
 #include "scene/document.hpp"
 #include "solver/model.hpp"
 #include "solver/simulation.hpp"
@@ -75,6 +78,18 @@ TEST(StructureCoupling, SlowCrossingMatchesTheStaticInfluenceLine) {
   std::printf("[coupling] quasi-static midspan deflection: expected %.4f mm, got %.4f mm (%+.2f%%) at %.2f s\n",
               1e3 * expected, 1e3 * got, 100 * (got / expected - 1), when);
   EXPECT_NEAR(got, expected, 0.03 * expected);
+  // summary.json reports the structure's modes and the same peak.
+  const auto summary = nlohmann::json::parse(quakerail::output::summary_json(simulation, result, {}));
+  ASSERT_TRUE(summary.contains("structure"));
+  EXPECT_EQ(summary["structure"]["modes"], 12);
+  EXPECT_NEAR(summary["structure"]["lowest_frequencies_hz"][0].get<double>(), 4.778, 0.005 * 4.778);
+  bool found = false;
+  for (const auto& p : summary["structure"]["peaks"])
+    if (p["channel"] == "structure.midspan.uz") {
+      found = true;
+      EXPECT_DOUBLE_EQ(std::abs(p["value"].get<double>()), got);
+    }
+  EXPECT_TRUE(found);
 }
 
 // The no-mode limit: a girder 1e12 times stiffer than the C4 beam (static deflection under the car ~1e-10 m; the difference falls as 1/E: 15 % of the wheel forces at 1e6, 0.2 % at 1e9), long enough to
