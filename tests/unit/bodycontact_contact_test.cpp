@@ -11,21 +11,7 @@
 #include "bodycontact/body_contact.hpp"
 #include "geometry/triangle_mesh.hpp"
 
-// Counts heap allocations while enabled, to show the query allocates nothing.
-namespace {
-std::atomic<bool> g_count_allocations{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-void* operator new(std::size_t size) {
-  if (g_count_allocations.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"  // the pair above allocates with malloc
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
+#include "allocation_counter.hpp"
 
 namespace {
 
@@ -162,12 +148,12 @@ TEST(BodyContactSurface, QueryAllocatesNothing) {
   SurfaceQuery query;
   PairResult r;
   evaluate_pair(s, Eigen::Vector3d(0.0, -2.15, 1.7), Eigen::Vector3d(80, -1, 0), query, r);  // warm up
-  g_allocations = 0;
-  g_count_allocations = true;
+  quakerail::testing::allocations = 0;
+  quakerail::testing::count_allocations = true;
   for (int i = 0; i < 1000; ++i)
     evaluate_pair(s, Eigen::Vector3d(-20.0 + 0.04 * i, -2.05 - 1e-4 * i, 1.7), Eigen::Vector3d(80, -1, 0), query, r);
-  g_count_allocations = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  quakerail::testing::count_allocations = false;
+  EXPECT_EQ(quakerail::testing::allocations.load(), 0);
 }
 
 TEST(BodyContactSurface, RefitFollowsMovedVertices) {

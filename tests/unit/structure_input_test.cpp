@@ -12,6 +12,8 @@
 #include "solver/model.hpp"
 #include "structure/flexible_structure.hpp"
 #include "structure/gmsh.hpp"
+#include "solver/simulation.hpp"
+#include "allocation_counter.hpp"
 
 namespace qs = quakerail::structure;
 
@@ -224,4 +226,33 @@ TEST(StructureSurfaceMesh, QuadrangleMeshBecomesShells) {
   EXPECT_GT(structure->basis.frequencies(0), 0.0);
   ASSERT_EQ(structure->rails.size(), 1u);
   EXPECT_NEAR(structure->rails[0].end - structure->rails[0].start, 10.0, 1e-9);
+}
+
+TEST(StructureTimeLoop, CoupledStepsDoNotAllocate) {
+  // Steps of a train on the girder with a nonlinear spring and a monitor, once
+  // warm: the rail rows, the modal forces, the springs and the recording work
+  // in preallocated buffers.
+  const std::string xml = R"(<?xml version="1.0"?>
+<scene name="no-allocation">
+  <include file=")" + kSource + R"(/scenes/vehicles/shinkansen.xml"/>
+  <train speed="200 km/h" start="-5 m"><car/></train>
+  <track/>
+  <structure kind="modal" modes="12">
+    <girder-bridge span="25 m" elements="20"/>
+    <nonlinear-spring nodes="11" dof="uy" law="takeda" stiffness="50 MN/m" yield-force="20 kN"/>
+    <monitor name="midspan" x="12.5 m" z="-1 m"/>
+  </structure>
+  <excitation><lateral><sine frequency="2 Hz" amplitude="1 m/s^2" waves="2"/></lateral></excitation>
+  <solver duration="0.3 s"/>
+</scene>
+)";
+  const auto model = quakerail::solver::compile(quakerail::scene::read_scene_text(xml, "no-allocation.xml"));
+  quakerail::solver::Simulation simulation(model);
+  ASSERT_EQ(simulation.run({}, 0.1).status, quakerail::solver::RunStatus::Completed);  // first steps, events reserved
+  long allocations = quakerail::testing::allocations_during([&] { simulation.run({}, 0.2); });
+  EXPECT_EQ(allocations, 0);
+  // The counter does count (a vector that outlives the lambda cannot be elided).
+  std::vector<double> kept;
+  EXPECT_GT(quakerail::testing::allocations_during([&] { kept.resize(1000); }), 0);
+  EXPECT_NEAR(simulation.state().time, 0.2, 1e-9);
 }

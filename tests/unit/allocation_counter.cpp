@@ -1,0 +1,21 @@
+#include "allocation_counter.hpp"
+
+#include <cstdlib>
+#include <new>
+
+namespace quakerail::testing {
+std::atomic<bool> count_allocations{false};
+std::atomic<long> allocations{0};
+}  // namespace quakerail::testing
+
+void* operator new(std::size_t size) {
+  if (quakerail::testing::count_allocations.load(std::memory_order_relaxed))
+    quakerail::testing::allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"  // the pair above allocates with malloc
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
