@@ -1,5 +1,7 @@
 #include <cmath>
+#include <deque>
 #include <filesystem>
+#include <mutex>
 
 #include "bodycontact/body_contact.hpp"
 #include "contact/post_derailment.hpp"
@@ -76,6 +78,37 @@ excitation::AccelerationHistory history_of(const scene::Node* direction) {
   throw direction->error("expected a <sine>, a <record> or a <kanai-tajimi>");
 }
 
+/// The contact-geometry tables are most of a compile's cost and depend only on
+/// the two profiles, the gauge and the contact parameters: Models compiled with
+/// the same ones (the runs of a study varying the excitation, the speed or the
+/// suspension) share one, read-only. Process-wide, thread-safe; the last few
+/// are kept.
+std::shared_ptr<const contact::WheelRailContact> shared_wheel_rail_contact(const contact::Profile& wheel,
+                                                                           const contact::Profile& rail,
+                                                                           const contact::TrackGauge& g,
+                                                                           const contact::WheelRailParameters& p) {
+  std::vector<double> key{g.gauge, g.gauge_depth, g.rail_inclination, g.back_to_back, g.nominal_rolling_radius,
+                          p.young_modulus, p.poisson_ratio, p.friction, p.normal_damping, wheel.taping_line(),
+                          static_cast<double>(wheel.eta().size()), static_cast<double>(rail.eta().size())};
+  for (const contact::Profile* profile : {&wheel, &rail}) {
+    key.insert(key.end(), profile->eta().begin(), profile->eta().end());
+    key.insert(key.end(), profile->z().begin(), profile->z().end());
+  }
+  static std::mutex mutex;
+  static std::deque<std::pair<std::vector<double>, std::shared_ptr<const contact::WheelRailContact>>> cache;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (const auto& [k, contact] : cache)
+      if (k == key) return contact;
+  }
+  auto table = contact::ContactGeometryTable::build(wheel, rail, g, p);
+  auto contact = std::make_shared<const contact::WheelRailContact>(std::move(table), p);
+  std::lock_guard<std::mutex> lock(mutex);
+  cache.emplace_back(std::move(key), contact);
+  if (cache.size() > 4) cache.pop_front();
+  return contact;
+}
+
 }  // namespace
 
 int Model::mode_count() const { return structure ? structure->mode_count() : 0; }
@@ -122,8 +155,7 @@ Model compile(const scene::Node& scene) {
 
   const contact::Profile wheel_shape = wheel_profile(wheel);
   const contact::Profile rail_shape = rail_profile(track.child("rail"));
-  auto table = contact::ContactGeometryTable::build(wheel_shape, rail_shape, gauge, parameters);
-  m.track.wheel_rail = std::make_shared<contact::WheelRailContact>(std::move(table), parameters);
+  m.track.wheel_rail = shared_wheel_rail_contact(wheel_shape, rail_shape, gauge, parameters);
   m.track.field_limit = wr.number("field-limit");
   m.track.gauge_limit = wr.number("gauge-limit");
 

@@ -12,6 +12,7 @@
 #include "common/error.hpp"
 #include "scene/document.hpp"
 #include "scene/schema.hpp"
+#include "solver/model.hpp"
 
 namespace {
 
@@ -157,3 +158,18 @@ TEST(SceneFormatDoc, EveryElementAndAttributeIsDocumented) {
 }
 
 }  // namespace
+
+TEST(ModelSharing, RunsWithTheSameProfilesShareTheContactTables) {
+  // The contact-geometry tables are the costly part of a compile: Models that
+  // differ only in the excitation or the speed share one; another wheel does not.
+  using namespace quakerail;
+  const std::string scene = kSource + "/scenes/paper-excitation-stiff.xml";
+  const auto a = solver::compile(scene::read_scene(scene));
+  const auto b = solver::compile(scene::read_scene(
+      scene, {scene::parse_override("excitation.lateral.sine.amplitude=2 m/s^2"), scene::parse_override("train.speed=250 km/h")}));
+  const auto c = solver::compile(scene::read_scene(
+      scene, {scene::parse_override("vehicle.wheel.profile=conical"), scene::parse_override("vehicle.wheel.conicity=0.05")}));
+  EXPECT_EQ(a.track.wheel_rail.get(), b.track.wheel_rail.get());
+  EXPECT_NE(a.track.wheel_rail.get(), c.track.wheel_rail.get());
+  EXPECT_GT(a.track.wheel_rail->table().nominal_half_spacing(), 0.0);
+}
