@@ -239,7 +239,66 @@ def plot_all(run_dir, out, start=None, end=None):
         for ax in axes[-1]:
             ax.set_xlabel("time [s]")
         save(fig, out, "censor_points", written)
+    monitors = [n[: -len(".uz")] for n in names if n.startswith("structure.") and n.endswith(".uz")]
+    if monitors:
+        fig, axes = grid(len(monitors), f"{scene}: structure displacement at the monitors (relative to the ground)")
+        for ax, mon in zip(axes, monitors):
+            ax.plot(t, 1e3 * series[f"{mon}.uy"], color="tab:blue", label=f"{mon} lateral")
+            ax.plot(t, 1e3 * series[f"{mon}.uz"], color="tab:green", label=f"{mon} vertical")
+            ax.set_title(mon)
+            ax.set_ylabel("displacement [mm]")
+            legend(ax)
+        for ax in axes[-2:]:
+            ax.set_xlabel("time [s]")
+        save(fig, out, "structure_monitors", written)
     return summary, events, written
+
+
+def plot_compare(compare_dir, out):
+    """The two solvers of a `quakerail compare` directory overlaid: d_y of every
+    wheel and the lateral and vertical motion of the first car's bodies."""
+    with open(os.path.join(compare_dir, "compare.json")) as f:
+        comparison = json.load(f)
+    solvers = [s for s in ("modal", "bullet") if os.path.isdir(os.path.join(compare_dir, s))]
+    if len(solvers) != 2:
+        fail(compare_dir, "compare directory incomplete: expected modal/ and bullet/ run directories")
+    runs = {s: read_run(os.path.join(compare_dir, s)) for s in solvers}
+    os.makedirs(out, exist_ok=True)
+    style = {"modal": dict(color="tab:blue", linewidth=1.2), "bullet": dict(color="tab:orange", linewidth=0.9, linestyle="--")}
+    scene = runs["modal"][0].get("scene", {}).get("name", os.path.basename(os.path.normpath(compare_dir)))
+    written = []
+    names = runs["modal"][1]
+    wheels = wheel_names(names)
+    if wheels:
+        fig, axes = grid(len(wheels), f"{scene}: d_y, modal and bullet solvers")
+        for ax, w in zip(axes, wheels):
+            for s in solvers:
+                series = runs[s][3]
+                if f"{w}.d_y" in series:
+                    ax.plot(series["time"], 100 * series[f"{w}.d_y"], label=f"{s}", **style[s])
+            ax.set_title(w)
+            ax.set_ylabel("d_y [cm]")
+            legend(ax)
+        for ax in axes[-2:]:
+            ax.set_xlabel("time [s]")
+        save(fig, out, "compare_wheel_dy", written)
+    bodies = [n for n in names if re.match(r"^car1\.(carbody|bogie1|wheelset1)\.(y|z|roll)$", n)]
+    if bodies:
+        fig, axes = grid(len(bodies), f"{scene}: first car's bodies, modal and bullet solvers")
+        for ax, b in zip(axes, bodies):
+            unit = runs["modal"][2].get(b, "")
+            scale, label = (100.0, "cm") if unit == "m" else (1.0, unit)
+            for s in solvers:
+                series = runs[s][3]
+                if b in series:
+                    ax.plot(series["time"], scale * series[b], label=s, **style[s])
+            ax.set_title(b)
+            ax.set_ylabel(f"[{label}]")
+            legend(ax)
+        for ax in axes[-2:]:
+            ax.set_xlabel("time [s]")
+        save(fig, out, "compare_bodies", written)
+    return comparison, written
 
 
 def write_report(run_dir, out, report, summary, events):
@@ -312,6 +371,11 @@ def main():
     parser.add_argument("--to", dest="end", type=float, help="last time shown (s)")
     args = parser.parse_args()
     out = args.out or os.path.join(args.run_dir, "figures")
+    if os.path.isfile(os.path.join(args.run_dir, "compare.json")):
+        _, written = plot_compare(args.run_dir, out)
+        for path in written:
+            print(path)
+        return
     summary, events, written = plot_all(args.run_dir, out, args.start, args.end)
     for path in written:
         print(path)

@@ -135,7 +135,8 @@ CLI::App* add_render_command(CLI::App& app, RenderCommand& c) {
 }
 
 CLI::App* add_plot_command(CLI::App& app, PlotCommand& c) {
-  CLI::App* s = app.add_subcommand("plot", "Plot the paper-style time histories of a run (PNG and SVG, matplotlib).");
+  CLI::App* s = app.add_subcommand("plot", "Plot the paper-style time histories of a run (PNG and SVG, matplotlib); "
+                                           "of a `compare` directory, the two solvers overlaid.");
   s->add_option("run_directory", c.run_directory, "Run directory written by `quakerail run`")->required();
   s->add_option("--out", c.out, "Figure directory (default RUN_DIR/figures)");
   s->add_option("--from", c.from, "First time shown (default: start of the run)");
@@ -201,7 +202,9 @@ int run_render(const RenderCommand& c) {
 }
 
 int run_plot(const PlotCommand& c) {
-  require_run_files(c.run_directory);
+  // A `quakerail compare` directory holds the two runs (modal/, bullet/): the
+  // script overlays them and checks that both are there.
+  if (!fs::exists(fs::path(c.run_directory) / "compare.json")) require_run_files(c.run_directory);
   const std::string out = c.out.empty() ? (fs::path(c.run_directory) / "figures").string() : c.out;
   std::vector<std::string> window;
   if (!c.from.empty()) window.insert(window.end(), {"--from", std::to_string(parse_time(c.from, "--from"))});

@@ -240,3 +240,37 @@ TEST_F(VisualCommandsTest, ReportLoadsInHeadlessChromiumWithItsImages) {
   ASSERT_EQ(log.code, 0);
   EXPECT_EQ(log.output.find(":CONSOLE"), std::string::npos) << log.output.substr(0, 3000);
 }
+
+TEST_F(VisualCommandsTest, PlotOverlaysTheTwoSolversOfACompareDirectory) {
+  const fs::path dir = root_ / "compare";
+  write_synthetic_run(dir / "modal");
+  write_synthetic_run(dir / "bullet");
+  std::ofstream(dir / "compare.json") << R"({"solvers": ["modal", "bullet"]})";
+  const fs::path out = root_ / "compare-plots";
+  const Result r = run_cli("plot " + dir.string() + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(is_png(out / "compare_wheel_dy.png"));
+  const std::string svg = read_file(out / "compare_wheel_dy.svg");
+  for (const char* label : {"modal", "bullet", "car1.wheelset1.right"}) EXPECT_NE(svg.find(label), std::string::npos) << label;
+  fs::remove_all(dir / "bullet");
+  const Result incomplete = run_cli("plot " + dir.string() + " --out " + out.string());
+  EXPECT_EQ(incomplete.code, 2) << incomplete.output;
+  EXPECT_NE(incomplete.output.find("expected modal/ and bullet/"), std::string::npos) << incomplete.output;
+}
+
+TEST_F(VisualCommandsTest, PlotShowsTheStructureMonitors) {
+  const fs::path dir = root_ / "structure-run";
+  fs::create_directories(dir);
+  std::ofstream(dir / "summary.json") << R"({"status": "completed", "scene": {"name": "bridge"}})";
+  std::ofstream csv(dir / "timeseries.csv");
+  csv << "time [s],structure.midspan.uy [m],structure.midspan.uz [m]\n";
+  for (int i = 0; i <= 50; ++i) csv << 0.01 * i << "," << 1e-4 * i << "," << -2e-4 * i << "\n";
+  csv.close();
+  const fs::path out = root_ / "structure-plots";
+  const Result r = run_cli("plot " + dir.string() + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(is_png(out / "structure_monitors.png"));
+  const std::string svg = read_file(out / "structure_monitors.svg");
+  for (const char* label : {"structure.midspan lateral", "structure.midspan vertical", "displacement [mm]"})
+    EXPECT_NE(svg.find(label), std::string::npos) << label;
+}
