@@ -45,6 +45,63 @@ void update_rail_rows(const Model& model, double time, Scratch& scratch) {
   scratch.rail_rows_time = time;
 }
 
+void update_rail_motion(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q,
+                        const Eigen::Ref<const Eigen::VectorXd>& q_rate, Scratch& scratch) {
+  const double V = model.train.speed;
+  for (RailRows& r : scratch.rails) {
+    if (!r.on_structure) {
+      r.lateral = r.vertical = r.lateral_rate = r.vertical_rate = 0.0;
+      continue;
+    }
+    r.lateral = r.value.row(1).dot(q);
+    r.vertical = r.value.row(2).dot(q);
+    r.lateral_rate = r.value.row(1).dot(q_rate) + V * r.slope.row(1).dot(q);
+    r.vertical_rate = r.value.row(2).dot(q_rate) + V * r.slope.row(2).dot(q);
+  }
+}
+
+RailUnderWheel rail_under_wheel(const Model& model, const Scratch& scratch, size_t w) {
+  RailUnderWheel out;
+  const RailRows& r = scratch.rails[w];
+  out.lateral = r.lateral, out.vertical = r.vertical, out.lateral_rate = r.lateral_rate, out.vertical_rate = r.vertical_rate;
+  if (const int p = scratch.partner_wheel[w]; p >= 0) {
+    const RailRows& o = scratch.rails[static_cast<size_t>(p)];
+    const int s = model.train.wheels[w].side;
+    const double b0 = model.train.half_spacing;
+    out.roll = s * (r.vertical - o.vertical) / (2.0 * b0);
+    out.roll_rate = s * (r.vertical_rate - o.vertical_rate) / (2.0 * b0);
+  }
+  return out;
+}
+
+void structure_forces(const structure::FlexibleStructure& structure, const Eigen::Ref<const Eigen::VectorXd>& q,
+                      const Eigen::Ref<const Eigen::VectorXd>& q_rate, double ag_y, double ag_z, bool own_terms,
+                      const State& state, Scratch& scratch, Eigen::Ref<Eigen::VectorXd> Qs) {
+  const structure::ModalBasis& basis = structure.basis;
+  if (own_terms)
+    Qs = -basis.eigenvalues.cwiseProduct(q) - basis.damping_coefficients.cwiseProduct(q_rate) -
+         basis.participation.col(1) * ag_y - basis.participation.col(2) * ag_z;
+  else
+    Qs = -basis.participation.col(1) * ag_y - basis.participation.col(2) * ag_z;
+  if (structure.damping_coupling.size() > 0) Qs.noalias() -= structure.damping_coupling * q_rate;
+  // Nonlinear springs: the hysteretic force replaces the linear k0·δ in the modes.
+  for (size_t i = 0; i < structure.springs.size(); ++i) {
+    const auto& spring = structure.springs[i];
+    const double d = spring.row.dot(q);
+    scratch.springs[i].restore(state.springs[i]);
+    const double f = scratch.springs[i].trial(d).force;
+    Qs += spring.row.transpose() * (spring.law.initial_stiffness * d - f);
+    scratch.spring_deformation[i] = d;
+    scratch.spring_force[i] = f;
+  }
+}
+
+void add_rail_reaction(const RailRows& r, double Fy, double Fz, Eigen::Ref<Eigen::VectorXd> Qs) {
+  if (!r.on_structure) return;
+  Qs -= r.value.row(1).transpose() * Fy;
+  Qs -= r.value.row(2).transpose() * Fz;
+}
+
 void TrackModel::irregularity(const std::vector<Irregularity>& list, double x, double* value, double* slope) {
   double v = 0.0, s = 0.0;
   for (const Irregularity& i : list) {
@@ -76,33 +133,9 @@ void evaluate_forces(const Model& model, double time, double dt, const Eigen::Ve
   if (flexible) {
     const int m = flexible->mode_count();
     const auto q = x.tail(m), q_rate = v.tail(m);
-    const structure::ModalBasis& basis = flexible->basis;
-    auto Qs = Q.tail(m);
-    Qs = -basis.eigenvalues.cwiseProduct(q) - basis.damping_coefficients.cwiseProduct(q_rate) -
-         basis.participation.col(1) * ag_y - basis.participation.col(2) * ag_z;
-    if (flexible->damping_coupling.size() > 0) Qs.noalias() -= flexible->damping_coupling * q_rate;
-    // Nonlinear springs: the hysteretic force replaces the linear k0·δ in the modes.
-    for (size_t i = 0; i < flexible->springs.size(); ++i) {
-      const auto& spring = flexible->springs[i];
-      const double d = spring.row.dot(q);
-      scratch.springs[i].restore(state.springs[i]);
-      const double f = scratch.springs[i].trial(d).force;
-      Qs += spring.row.transpose() * (spring.law.initial_stiffness * d - f);
-      scratch.spring_deformation[i] = d;
-      scratch.spring_force[i] = f;
-    }
+    structure_forces(*flexible, q, q_rate, ag_y, ag_z, true, state, scratch, Q.tail(m));
     update_rail_rows(model, time, scratch);
-    for (size_t w = 0; w < train.wheels.size(); ++w) {
-      RailRows& r = scratch.rails[w];
-      if (!r.on_structure) {
-        r.lateral = r.vertical = r.lateral_rate = r.vertical_rate = 0.0;
-        continue;
-      }
-      r.lateral = r.value.row(1).dot(q);
-      r.vertical = r.value.row(2).dot(q);
-      r.lateral_rate = r.value.row(1).dot(q_rate) + train.speed * r.slope.row(1).dot(q);
-      r.vertical_rate = r.value.row(2).dot(q_rate) + train.speed * r.slope.row(2).dot(q);
-    }
+    update_rail_motion(model, q, q_rate, scratch);
   }
 
   // 3–5. Suspension elements.
@@ -142,16 +175,9 @@ void evaluate_forces(const Model& model, double time, double dt, const Eigen::Ve
     WheelResult& out = scratch.wheels[w];
     contact::WheelRailKinematics& k = out.kinematics;
     // The rail under the wheel and the track's roll at the wheelset (flexible structure).
-    double rail_y = 0.0, rail_z = 0.0, rail_y_rate = 0.0, rail_z_rate = 0.0, track_roll = 0.0, track_roll_rate = 0.0;
-    if (flexible) {
-      const RailRows& r = scratch.rails[w];
-      rail_y = r.lateral, rail_z = r.vertical, rail_y_rate = r.lateral_rate, rail_z_rate = r.vertical_rate;
-      if (const int p = scratch.partner_wheel[w]; p >= 0) {
-        const RailRows& o = scratch.rails[static_cast<size_t>(p)];
-        track_roll = s * (r.vertical - o.vertical) / (2.0 * b0);
-        track_roll_rate = s * (r.vertical_rate - o.vertical_rate) / (2.0 * b0);
-      }
-    }
+    const RailUnderWheel rail = flexible ? rail_under_wheel(model, scratch, w) : RailUnderWheel{};
+    const double rail_y = rail.lateral, rail_z = rail.vertical, rail_y_rate = rail.lateral_rate,
+                 rail_z_rate = rail.vertical_rate, track_roll = rail.roll, track_roll_rate = rail.roll_rate;
     out.rail_lateral = rail_y;
     out.rail_vertical = rail_z;
     // Reference point R at (0, s·b0, −r0) from the axle: u_R = u + θ × r.
@@ -182,12 +208,7 @@ void evaluate_forces(const Model& model, double time, double dt, const Eigen::Ve
     Q[iroll] += s * f.roll_moment + s * b0 * Fz + r0 * Fy;
     Q[iyaw] += f.yaw_moment - s * b0 * Fx;
     // The opposite force loads the structure at the rail point (Φ_railᵀ F).
-    if (flexible && scratch.rails[w].on_structure) {
-      const RailRows& r = scratch.rails[w];
-      auto Qs = Q.tail(flexible->mode_count());
-      Qs -= r.value.row(1).transpose() * Fy;
-      Qs -= r.value.row(2).transpose() * Fz;
-    }
+    if (flexible) add_rail_reaction(scratch.rails[w], Fy, Fz, Q.tail(flexible->mode_count()));
 
     out.on_track_structure = mode != WheelMode::OnRail && f.in_contact;
     out.lift = std::max(0.0, -f.vertical_approach);

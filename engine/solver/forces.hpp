@@ -12,6 +12,10 @@
 #include "solver/state.hpp"
 #include "structure/hysteresis.hpp"
 
+namespace quakerail::structure {
+struct FlexibleStructure;
+}
+
 namespace quakerail::solver {
 
 /// What one wheel's contact gives at the current iterate (outputs, events).
@@ -54,6 +58,37 @@ struct Scratch {
 /// Fills scratch.rails for the wheels' track positions at `time` (a flexible
 /// structure only; recomputed only when the time changes).
 void update_rail_rows(const Model& model, double time, Scratch& scratch);
+
+// The structure's part of the pipeline (step 2 and the rails under the wheels),
+// shared by the modal solver and the rigid-body engine. No allocation.
+
+/// The rail's displacement and rate under each wheel from the modal
+/// coordinates q and rates q̇ (Φ·q, Φ·q̇ + V·Φ'·q with the rows of
+/// update_rail_rows; zero where a wheel is off the structure).
+void update_rail_motion(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q,
+                        const Eigen::Ref<const Eigen::VectorXd>& q_rate, Scratch& scratch);
+
+/// The rail under wheel w relative to the ground (track axes) and the track's
+/// roll at its wheelset from the two rails' vertical displacements
+/// (field-positive for that wheel's side as in the contact kinematics).
+struct RailUnderWheel {
+  double lateral = 0.0, vertical = 0.0, lateral_rate = 0.0, vertical_rate = 0.0;  ///< m, m/s
+  double roll = 0.0, roll_rate = 0.0;  ///< rad, rad/s
+};
+RailUnderWheel rail_under_wheel(const Model& model, const Scratch& scratch, size_t wheel);
+
+/// The forces on the modes other than the wheels' (per unit modal mass):
+/// with `own_terms` −ω²q − 2ζωq̇, then − Γ ü_g, the dampers' non-diagonal
+/// coupling and the nonlinear springs' pseudo-forces rowᵀ(k0·δ − f(δ)), f
+/// from each spring's committed state in `state` (trial states and the
+/// spring channels go to scratch).
+void structure_forces(const structure::FlexibleStructure& structure, const Eigen::Ref<const Eigen::VectorXd>& q,
+                      const Eigen::Ref<const Eigen::VectorXd>& q_rate, double ground_lateral, double ground_vertical,
+                      bool own_terms, const State& state, Scratch& scratch, Eigen::Ref<Eigen::VectorXd> out);
+
+/// The force (Fy, Fz; track axes) of a wheel on its wheelset, reacted by the
+/// rail: −Φ_railᵀ·F added to the modal forces.
+void add_rail_reaction(const RailRows& rows, double lateral, double vertical, Eigen::Ref<Eigen::VectorXd> modal);
 
 /// Total generalised force Q(t, x, ẋ) on the train: gravity, suspension,
 /// wheel–rail or wheel–track contact, gyroscopic terms and the inertial
