@@ -65,6 +65,11 @@ int run_compare(const CompareCommand& c, const std::string& command_line) {
     std::printf("worst NRMS (bullet vs modal): lateral %.4g, vertical %.4g, roll %.4g, yaw %.4g\n",
                 compare::worst_nrms(cmp, ".y"), compare::worst_nrms(cmp, ".z"), compare::worst_nrms(cmp, ".roll"),
                 compare::worst_nrms(cmp, ".yaw"));
+    std::printf("worst NRMS of the wheel forces: lateral %.4g, vertical %.4g\n", compare::worst_nrms(cmp, ".lateral-force"),
+                compare::worst_nrms(cmp, ".vertical-force"));
+    if (compare::worst_nrms(cmp, ".uy") >= 0 || compare::worst_nrms(cmp, ".uz") >= 0)
+      std::printf("worst NRMS of the structure's monitors: lateral %.4g, vertical %.4g\n", compare::worst_nrms(cmp, ".uy"),
+                  compare::worst_nrms(cmp, ".uz"));
     if (cmp.derailment_a >= 0 || cmp.derailment_b >= 0)
       std::printf("after the window (where the runs part): lateral %.4g, vertical %.4g, roll %.4g, yaw %.4g\n",
                   compare::worst_nrms(cmp, ".y", true), compare::worst_nrms(cmp, ".z", true),
@@ -78,7 +83,7 @@ int run_compare(const CompareCommand& c, const std::string& command_line) {
     }
     std::printf("%-34s %12s %12s %12s\n", "channel", "NRMS", "RMS diff", "peak diff");
     for (const auto& d : cmp.channels) {
-      if (d.channel.find(".d_y") != std::string::npos) continue;
+      if (d.channel.find(".d_y") != std::string::npos || d.unit == "N") continue;  // per wheel: in compare.csv
       std::printf("%-34s %12s %12.4g %12.4g %s\n", d.channel.c_str(),
                   d.nrms >= 0 ? std::to_string(d.nrms).c_str() : "(still)", d.rms_difference, d.peak_difference,
                   d.unit.c_str());

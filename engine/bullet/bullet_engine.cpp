@@ -10,6 +10,7 @@
 #include "common/error.hpp"
 #include "contact/post_derailment.hpp"
 #include "structure/flexible_structure.hpp"
+#include "structure/modal_integration.hpp"
 
 namespace quakerail::bullet {
 
@@ -102,6 +103,20 @@ struct BulletEngine::Impl {
   static constexpr int kTangentRefresh = 10;
   std::vector<Tangent> tangents;
   Eigen::VectorXd generalised_load;  // small-angle suspension and car body – structure contact
+  // Flexible structure (null for a rigid one): the modes advanced beside the
+  // bodies (see step()), the structure's loads other than the wheels' at the
+  // prepared state (−Γ ü_g, dampers' coupling, springs, whatever the shared
+  // pipeline put on the modes' rows of generalised_load), the same plus the
+  // wheels' law forces (the equation of motion at that state), and per wheel
+  // what its rows' feedback and plain forces put on the wheelset in a step.
+  const structure::FlexibleStructure* flexible = nullptr;
+  std::unique_ptr<structure::ExactModalIntegrator> modal_integrator;
+  Eigen::VectorXd structure_load, modal_load, load_start, load_end;
+  std::vector<btJointFeedback> feedback;
+  struct PlainForce {
+    double lateral = 0, vertical = 0;  // N, track axes, applied as plain forces (rows inactive)
+  };
+  std::vector<PlainForce> plain, step_force;
   bool small_angle = false;
   Eigen::VectorXd previous_velocity;
   bool prepared = false;
@@ -156,8 +171,10 @@ struct BulletEngine::Impl {
   /// u_R = u + θ × r on the generalised coordinates (the contact law is
   /// linear in roll: with the rotated point, r0·φ²/2 alone would be as large as
   /// the static Hertz approach at φ = 0.02); else the rotated point R.
-  void wheel_kinematics(size_t w, double time, const State& state, contact::WheelRailKinematics& k,
-                        btVector3& arm) const {
+  /// `rail`: the rail under the wheel and the track's roll (flexible structure;
+  /// zero on a rigid one), subtracted as in the modal solver's kinematics.
+  void wheel_kinematics(size_t w, double time, const State& state, const solver::RailUnderWheel& rail,
+                        contact::WheelRailKinematics& k, btVector3& arm) const {
     const vehicle::TrainModel& train = model.train;
     const vehicle::Wheel& wheel = train.wheels[w];
     const btRigidBody& rb = *bodies[wheel.body];
@@ -178,22 +195,22 @@ struct BulletEngine::Impl {
       const Body& ws = train.bodies[wheel.body];
       const Eigen::VectorXd &x = state.position, &v = state.velocity;
       const int iy = ws.dof[kLateral], iz = ws.dof[kVertical], ir = ws.dof[kRoll], iw = ws.dof[kYaw];
-      k.d_y = s * (x[iy] + r0 * x[ir] - ey);
-      k.d_y_rate = s * (v[iy] + r0 * v[ir] - V * ey_slope);
-      k.d_z = x[iz] + s * b0 * x[ir] - ez - wheel.static_approach;
-      k.d_z_rate = v[iz] + s * b0 * v[ir] - V * ez_slope;
-      k.roll = s * x[ir];
-      k.roll_rate = s * v[ir];
+      k.d_y = s * (x[iy] + r0 * x[ir] - ey - rail.lateral);
+      k.d_y_rate = s * (v[iy] + r0 * v[ir] - V * ey_slope - rail.lateral_rate);
+      k.d_z = x[iz] + s * b0 * x[ir] - ez - rail.vertical - wheel.static_approach;
+      k.d_z_rate = v[iz] + s * b0 * v[ir] - V * ez_slope - rail.vertical_rate;
+      k.roll = s * (x[ir] - rail.roll);
+      k.roll_rate = s * (v[ir] - rail.roll_rate);
       k.yaw = x[iw];
       k.yaw_rate = v[iw];
       arm = local;
     } else {
-      k.d_y = s * (u.y() - ey);
-      k.d_y_rate = s * (rate.y() - V * ey_slope);
-      k.d_z = u.z() - ez - wheel.static_approach;
-      k.d_z_rate = rate.z() - V * ez_slope;
-      k.roll = s * roll;
-      k.roll_rate = s * rb.getAngularVelocity().x();
+      k.d_y = s * (u.y() - ey - rail.lateral);
+      k.d_y_rate = s * (rate.y() - V * ey_slope - rail.lateral_rate);
+      k.d_z = u.z() - ez - rail.vertical - wheel.static_approach;
+      k.d_z_rate = rate.z() - V * ez_slope - rail.vertical_rate;
+      k.roll = s * (roll - rail.roll);
+      k.roll_rate = s * (rb.getAngularVelocity().x() - rail.roll_rate);
       k.yaw = yaw;
       k.yaw_rate = rb.getAngularVelocity().z();
     }
@@ -201,6 +218,75 @@ struct BulletEngine::Impl {
     k.spin = V / r0;
     k.half_spacing = b0;
     k.side = s;
+  }
+
+  /// btVector3's default constructor leaves it uninitialised.
+  void clear_feedback() {
+    for (btJointFeedback& f : feedback)
+      f.m_appliedForceBodyA = f.m_appliedTorqueBodyA = f.m_appliedForceBodyB = f.m_appliedTorqueBodyB =
+          btVector3(0, 0, 0);
+  }
+
+  /// dε/dx of the track irregularity under wheel w (lateral, vertical).
+  double lateral_slope(size_t w, double time) const {
+    const double x = model.train.track_position(model.train.bodies[model.train.wheels[w].body], time);
+    double e, slope;
+    solver::TrackModel::irregularity(model.track.lateral, x, &e, &slope);
+    return slope;
+  }
+  double vertical_slope(size_t w, double time) const {
+    const double x = model.train.track_position(model.train.bodies[model.train.wheels[w].body], time);
+    double e, slope;
+    solver::TrackModel::irregularity(model.track.vertical, x, &e, &slope);
+    return slope;
+  }
+
+  /// The modes over one step [t, t + dt] (after Bullet's step), a partitioned
+  /// scheme. The wheels' forces of Bullet's step (rows' feedback and plain
+  /// forces: what Bullet applied to the wheelsets, from the state at t) load
+  /// the rails as the opposite impulse dt·F at the start of the step through
+  /// the rail rows at t, so that structure and train exchange the same
+  /// momentum; then each mode moves exactly (ExactModalIntegrator) under its
+  /// other loads: the ground's inertial load linear between its values at
+  /// both ends, the springs, the dampers' coupling and anything else on the
+  /// modes from the state at t. The wheel rows during Bullet's step saw the
+  /// rails at t (moving at their rate at t).
+  /// Why these choices: the exact integration has no period error or
+  /// numerical damping at any ω·dt (the viaduct's 200 modes included), so the
+  /// modes' own dynamics are as in the modal solver; the impulse at the start
+  /// makes the structure's side of the wheel–rail spring semi-implicit Euler
+  /// like Bullet's side (a kick, then the motion with the new velocity), so the
+  /// contact vibration between wheel and deck is symplectic for ω·dt < 2 and
+  /// its energy stays bounded. A load constant over the step instead (the
+  /// integrator's f0 = f1 = −Φᵀ·F) is explicit on the structure's side: it
+  /// made the 200 Hz wheel-on-Hertz vibration of the last wheelsets on the
+  /// girder of scenes/bridge-resonance.xml grow (per step |λ|² = 1 + (ω·dt)²/2).
+  /// The partitioning's error is O(dt), as Bullet's own.
+  void advance_modes(double time, State& state, Scratch& scratch) {
+    const int m = flexible->mode_count();
+    const double dt = model.solver.time_step, t1 = time + dt;
+    const structure::ModalBasis& basis = flexible->basis;
+    load_start.setZero();
+    for (size_t w = 0; w < wheel_constraints.size(); ++w) {
+      step_force[w] = {plain[w].lateral + feedback[w].m_appliedForceBodyA.y(),
+                       plain[w].vertical + feedback[w].m_appliedForceBodyA.z()};
+      solver::add_rail_reaction(scratch.rails[w], step_force[w].lateral, step_force[w].vertical, load_start);
+    }
+    state.velocity.tail(m) += dt * load_start;  // unit modal masses
+    load_start = structure_load;
+    load_end = structure_load;
+    const double dy = model.ground.lateral(t1) - scratch.ground_lateral, dz = model.ground.vertical(t1) - scratch.ground_vertical;
+    load_end.noalias() -= basis.participation.col(1) * dy;
+    load_end.noalias() -= basis.participation.col(2) * dz;
+    modal_integrator->step(state.position.tail(m), state.velocity.tail(m), load_start, load_end);
+  }
+
+  /// Modal accelerations from the equation of motion at the prepared state
+  /// (what the modal solver's Newmark step satisfies at its end).
+  void modal_acceleration(State& state) const {
+    const int m = flexible->mode_count();
+    modal_integrator->acceleration(state.position.tail(m), state.velocity.tail(m), modal_load,
+                                   state.acceleration.tail(m));
   }
 
   void contact_law(solver::WheelMode mode, const contact::WheelRailKinematics& k, contact::WheelRailForces& f) const {
@@ -225,6 +311,18 @@ struct BulletEngine::Impl {
       const Body& body = train.bodies[b];
       const double weight = -train.gravity_load[body.dof[kVertical]];
       bodies[b]->applyCentralForce(btVector3(0, -body.mass * ag_y, -weight - body.mass * ag_z));
+    }
+
+    // The structure's kinematics and its own loads at the state (the modal
+    // solver's step 2, the same functions): rail rows at the wheels' track
+    // positions, the rails' displacement and rate, springs from their committed states.
+    if (flexible) {
+      const int m = flexible->mode_count();
+      const auto q = state.position.tail(m), q_rate = state.velocity.tail(m);
+      solver::structure_forces(*flexible, q, q_rate, ag_y, ag_z, false, state, scratch, structure_load);
+      solver::update_rail_rows(model, time, scratch);
+      solver::update_rail_motion(model, q, q_rate, scratch);
+      modal_load = structure_load;
     }
 
     generalised_load.setZero();
@@ -295,7 +393,10 @@ struct BulletEngine::Impl {
       solver::WheelResult& out = scratch.wheels[w];
       contact::WheelRailKinematics& k = out.kinematics;
       btVector3 arm;
-      wheel_kinematics(w, time, state, k, arm);
+      const solver::RailUnderWheel rail = flexible ? solver::rail_under_wheel(model, scratch, w) : solver::RailUnderWheel{};
+      out.rail_lateral = rail.lateral;
+      out.rail_vertical = rail.vertical;
+      wheel_kinematics(w, time, state, rail, k, arm);
       contact::WheelRailForces& f = out.forces;
       contact_law(mode, k, f);
 
@@ -345,12 +446,22 @@ struct BulletEngine::Impl {
         tangent = {kzz, czz, kyy, cyy,
                    std::max(dt * (kyy * dt + cyy) * ay, dt * (kzz * dt + czz) * az),
                    1, mode, f.in_contact, f.flange_contact};
-      const SoftRow ry = soft_row(fy, kyy, cyy, rate.y(), dt, implicitness(kyy, cyy, dt, ay));
-      const SoftRow rz = soft_row(fz, kzz, czz, rate.z(), dt, implicitness(kzz, czz, dt, az));
+      // The rows' implicit part sees the wheel's motion relative to the rail:
+      // the rail moving on at its rate over the step (irregularity passing at V,
+      // the structure's rail at Φ·q̇ + V·Φ'·q) adds θ·k·dt·u_rail to the force
+      // the row aims at (soft_row.hpp with x − x_rail in the law).
+      const double theta_y = implicitness(kyy, cyy, dt, ay), theta_z = implicitness(kzz, czz, dt, az);
+      const double rail_y_rate = theta_y > 0 ? rail.lateral_rate + model.train.speed * lateral_slope(w, time) : 0.0;
+      const double rail_z_rate = theta_z > 0 ? rail.vertical_rate + model.train.speed * vertical_slope(w, time) : 0.0;
+      const SoftRow ry = soft_row(fy + theta_y * std::max(kyy, 0.0) * dt * rail_y_rate, kyy, cyy, rate.y(), dt, theta_y);
+      const SoftRow rz = soft_row(fz + theta_z * std::max(kzz, 0.0) * dt * rail_z_rate, kzz, czz, rate.z(), dt, theta_z);
+      plain[w] = {ry.active ? 0.0 : fy, rz.active ? 0.0 : fz};
       if (rz.active) c.rows[c.row_count++] = {btVector3(0, 0, 1), rz, 0.0, SIMD_INFINITY};  // no adhesion
       else apply_force(rb, btVector3(0, 0, fz), point);
       if (ry.active) c.rows[c.row_count++] = {btVector3(0, 1, 0), ry, -SIMD_INFINITY, SIMD_INFINITY};
       else apply_force(rb, btVector3(0, fy, 0), point);
+      // The law's force at this state on the rail, for the modes' equation of motion.
+      if (flexible) solver::add_rail_reaction(scratch.rails[w], fy, fz, modal_load);
       // The rest of the law: longitudinal creep at R and the moments about R.
       apply_force(rb, btVector3(f.longitudinal, 0, 0), point);
       rb.applyTorque(btVector3(s * f.roll_moment, 0, f.yaw_moment));
@@ -367,6 +478,11 @@ struct BulletEngine::Impl {
     if (model.body_contact)
       bodycontact::add_body_contact_forces(*model.body_contact, train, time, state.position, state.velocity,
                                            scratch.body_contact, generalised_load);
+    if (flexible) {  // whatever the shared pipeline put on the modes (nothing yet)
+      const auto on_modes = generalised_load.tail(flexible->mode_count());
+      structure_load += on_modes;
+      modal_load += on_modes;
+    }
     for (size_t b = 0; b < bodies.size(); ++b) {
       const Body& body = train.bodies[b];
       const auto q = [&](int slot) { return body.dof[slot] >= 0 ? generalised_load[body.dof[slot]] : 0.0; };
@@ -408,10 +524,6 @@ struct BulletEngine::Impl {
 
 BulletEngine::BulletEngine(const Model& model) : impl_(std::make_unique<Impl>(model)) {
   Impl& m = *impl_;
-  if (model.structure)
-    throw InputError(model.structure->model.where,  // the <structure> element
-                     "the bullet solver does not couple a flexible structure yet: expected a rigid structure or "
-                     "<solver method=\"modal\">");
   const vehicle::TrainModel& train = model.train;
   m.world.setGravity(btVector3(0, 0, 0));  // weight applied per body, as in the modal solver
   btContactSolverInfo& info = m.world.getSolverInfo();
@@ -444,6 +556,22 @@ BulletEngine::BulletEngine(const Model& model) : impl_(std::make_unique<Impl>(mo
   m.generalised_load = Eigen::VectorXd::Zero(model.dof_count());
   m.small_angle = model.solver.bullet_kinematics != "large-rotation";
   m.previous_velocity = Eigen::VectorXd::Zero(model.dof_count());
+  m.feedback.resize(train.wheels.size());
+  m.clear_feedback();
+  for (size_t w = 0; w < train.wheels.size(); ++w) {
+    m.wheel_constraints[w]->setJointFeedback(&m.feedback[w]);
+    m.wheel_constraints[w]->enableFeedback(true);
+  }
+  m.plain.assign(train.wheels.size(), Impl::PlainForce{});
+  m.step_force = m.plain;
+  if (model.structure) {
+    m.flexible = model.structure.get();
+    const structure::ModalBasis& basis = m.flexible->basis;
+    // ω² ≥ 0 for the integrator: a free mode's round-off below zero is zero.
+    m.modal_integrator = std::make_unique<structure::ExactModalIntegrator>(
+        basis.eigenvalues.cwiseMax(0.0), basis.damping_coefficients.cwiseMax(0.0), model.solver.time_step);
+    m.structure_load = m.modal_load = m.load_start = m.load_end = Eigen::VectorXd::Zero(m.flexible->mode_count());
+  }
 }
 
 BulletEngine::~BulletEngine() {
@@ -454,20 +582,22 @@ BulletEngine::~BulletEngine() {
 
 void BulletEngine::start(State& state, Scratch& scratch) {
   Impl& m = *impl_;
-  if (state.position.size() != m.model.train.dof_count)
-    throw InputError({m.model.scene_file, 0}, "the bullet solver runs the train's DOF only");
+  if (state.position.size() != m.model.dof_count())
+    throw InputError({m.model.scene_file, 0}, "the bullet solver: the state does not match the model's unknowns");
   for (size_t b = 0; b < m.bodies.size(); ++b) m.write_body(b, state.position, state.velocity);
   m.prepare(state.time, state, scratch);
   m.started = true;
-  // The engine needs no start acceleration; after each step it is (v1 − v0)/dt.
+  // The bodies need no start acceleration; after each step it is (v1 − v0)/dt.
+  // The modes' is their equation of motion at the state (monitors' accelerations).
   state.acceleration.setZero();
+  if (m.flexible) m.modal_acceleration(state);
 }
 
 void BulletEngine::generalised_force(const State& state, Scratch& scratch, Eigen::VectorXd& out) {
   Impl& m = *impl_;
   for (size_t b = 0; b < m.bodies.size(); ++b) m.write_body(b, state.position, state.velocity);
   m.prepare(state.time, state, scratch);
-  out = Eigen::VectorXd::Zero(m.model.train.dof_count);
+  out = Eigen::VectorXd::Zero(m.model.dof_count());
   std::vector<btVector3> force(m.bodies.size()), torque(m.bodies.size());
   for (size_t b = 0; b < m.bodies.size(); ++b) {
     force[b] = m.bodies[b]->getTotalForce();
@@ -490,6 +620,12 @@ void BulletEngine::generalised_force(const State& state, Scratch& scratch, Eigen
     for (int s = 0; s < vehicle::kSlots; ++s)
       if (body.dof[s] >= 0) out[body.dof[s]] = q[s];
   }
+  if (m.flexible) {  // the modes: their own terms and the loads at the state
+    const int n = m.model.mode_count();
+    const auto& basis = m.flexible->basis;
+    out.tail(n) = -basis.eigenvalues.cwiseProduct(state.position.tail(n)) -
+                  basis.damping_coefficients.cwiseProduct(state.velocity.tail(n)) + m.modal_load;
+  }
 }
 
 solver::StepReport BulletEngine::step(State& state, Scratch& scratch) {
@@ -502,8 +638,10 @@ solver::StepReport BulletEngine::step(State& state, Scratch& scratch) {
   }
   if (!m.prepared || m.modes_changed(state)) m.prepare(state.time, state, scratch);
   m.previous_velocity = state.velocity;
+  m.clear_feedback();
   m.world.stepSimulation(dt, 0);  // one internal step of exactly dt
   m.prepared = false;
+  if (m.flexible) m.advance_modes(state.time, state, scratch);
   m.project_wheelsets();
   state.time += dt;
   m.read_state(state);
@@ -513,7 +651,18 @@ solver::StepReport BulletEngine::step(State& state, Scratch& scratch) {
   report.iterations = kSolverIterations;
   report.finite = state.position.allFinite() && state.velocity.allFinite();
   report.converged = report.finite;
-  if (report.finite) m.prepare(state.time, state, scratch);
+  if (report.finite) {
+    m.prepare(state.time, state, scratch);
+    if (m.flexible) {
+      m.modal_acceleration(state);
+      // The springs' trial states at the new modal coordinates (in prepare)
+      // become their committed history, once per step as in the modal solver.
+      for (size_t k = 0; k < scratch.springs.size(); ++k) {
+        scratch.springs[k].commit();
+        state.springs[k] = scratch.springs[k].committed_state();
+      }
+    }
+  }
   return report;
 }
 

@@ -18,6 +18,13 @@
 // attachment and contact points, so the static loads add their geometric
 // (P-δ) stiffness, which the small-angle rows leave out;
 //  - gravity, ground inertia, gyroscopic moments, car body – structure contact.
+// A flexible structure (<structure kind="modal">) is a deforming kinematic
+// body for Bullet: the wheel rows see the rails of the modal solver (the same
+// rail rows, rail displacement and rate, track roll: solver/forces.hpp), and
+// after each Bullet step the modes are advanced by exact modal integration,
+// loaded by the opposite of the wheels' forces of that step (a partitioned
+// scheme, bullet_engine.cpp advance_modes); the nonlinear springs commit once
+// per step. The State is laid out as the modal solver's (train DOF, then q).
 // One internal step per time step, a fixed number of solver iterations:
 // deterministic.
 #include <memory>
@@ -35,8 +42,10 @@ class BulletEngine final : public solver::StepEngine {
   /// The generalised force the engine applies at a state (x, v in the modal
   /// solver's coordinates): forces and torques on the bodies plus the wheel
   /// rows' forces at the start of the step, per DOF (force at the CG, moments
-  /// about the track axes). For checking that both solvers load the same
-  /// state alike; sets the bodies to that state.
+  /// about the track axes); with a flexible structure also the modal forces
+  /// (−ω²q − 2ζωq̇ and the loads at that state, the wheels' law forces
+  /// included). For checking that both solvers load the same state alike;
+  /// sets the bodies to that state.
   void generalised_force(const solver::State& state, solver::Scratch& scratch, Eigen::VectorXd& out);
   /// Solver iterations per step (Bullet's Gauss–Seidel sweeps).
   static constexpr int kSolverIterations = 20;

@@ -42,11 +42,18 @@ Comparison compare_runs(const solver::Simulation& a, const solver::Simulation& b
     const bool body_dof = channel.name.find(".carbody.") != std::string::npos ||
                           channel.name.find(".bogie") != std::string::npos ||
                           channel.name.find(".wheelset") != std::string::npos;
-    const bool wanted = body_dof && (channel.name.rfind('.') != std::string::npos) &&
-                        (ends_with(channel.name, ".y") || ends_with(channel.name, ".z") ||
-                         ends_with(channel.name, ".roll") || ends_with(channel.name, ".pitch") ||
-                         ends_with(channel.name, ".yaw") || ends_with(channel.name, ".d_y"));
-    if (!wanted) continue;
+    const bool body_channel = body_dof && (channel.name.rfind('.') != std::string::npos) &&
+                              (ends_with(channel.name, ".y") || ends_with(channel.name, ".z") ||
+                               ends_with(channel.name, ".roll") || ends_with(channel.name, ".pitch") ||
+                               ends_with(channel.name, ".yaw") || ends_with(channel.name, ".d_y"));
+    // The wheels' forces on the rails, and a flexible structure's monitors and springs.
+    const bool wheel_force = body_dof && (ends_with(channel.name, ".lateral-force") ||
+                                          ends_with(channel.name, ".vertical-force"));
+    const bool structure = channel.name.rfind("structure.", 0) == 0 &&
+                           (ends_with(channel.name, ".uy") || ends_with(channel.name, ".uz") ||
+                            ends_with(channel.name, ".deformation") || ends_with(channel.name, ".force"));
+    if (!body_channel && !wheel_force && !structure) continue;
+    const double still = channel.unit == "N" ? kStillForce : kStill;
     const int cb = hb.channel_index(channel.name);
     if (cb < 0) continue;
     ChannelDifference d;
@@ -74,8 +81,8 @@ Comparison compare_runs(const solver::Simulation& a, const solver::Simulation& b
     }
     d.rms_difference = n ? std::sqrt(sum / n) : 0.0;
     d.range = hi - lo;
-    d.nrms = d.range > kStill ? d.rms_difference / d.range : -1.0;
-    if (n_after > 0 && hi_after - lo_after > kStill) d.nrms_after = std::sqrt(sum_after / n_after) / (hi_after - lo_after);
+    d.nrms = d.range > still ? d.rms_difference / d.range : -1.0;
+    if (n_after > 0 && hi_after - lo_after > still) d.nrms_after = std::sqrt(sum_after / n_after) / (hi_after - lo_after);
     c.channels.push_back(d);
   }
   for (const char* kind : {"flange-contact", "wheel-lift", "derailment", "touch-down", "body-contact",
@@ -102,10 +109,20 @@ std::string comparison_json(const Comparison& c) {
   j["derailment_time_difference_s"] =
       c.derailment_a >= 0 && c.derailment_b >= 0 ? nlohmann::ordered_json(c.derailment_b - c.derailment_a)
                                                  : nlohmann::ordered_json();
-  j["worst_nrms"] = {{"lateral", worst_nrms(c, ".y")}, {"vertical", worst_nrms(c, ".z")},
-                     {"roll", worst_nrms(c, ".roll")}, {"yaw", worst_nrms(c, ".yaw")}};
-  j["worst_nrms_after_window"] = {{"lateral", worst_nrms(c, ".y", true)}, {"vertical", worst_nrms(c, ".z", true)},
-                                  {"roll", worst_nrms(c, ".roll", true)}, {"yaw", worst_nrms(c, ".yaw", true)}};
+  auto worst = [&](bool after) {
+    nlohmann::ordered_json w = {{"lateral", worst_nrms(c, ".y", after)},
+                                {"vertical", worst_nrms(c, ".z", after)},
+                                {"roll", worst_nrms(c, ".roll", after)},
+                                {"yaw", worst_nrms(c, ".yaw", after)},
+                                {"wheel_lateral_force", worst_nrms(c, ".lateral-force", after)},
+                                {"wheel_vertical_force", worst_nrms(c, ".vertical-force", after)}};
+    // A flexible structure's monitors (−1 without).
+    w["structure_lateral"] = worst_nrms(c, ".uy", after);
+    w["structure_vertical"] = worst_nrms(c, ".uz", after);
+    return w;
+  };
+  j["worst_nrms"] = worst(false);
+  j["worst_nrms_after_window"] = worst(true);
   nlohmann::ordered_json events = nlohmann::ordered_json::array();
   for (const auto& e : c.events)
     events.push_back({{"kind", e.kind},

@@ -36,9 +36,13 @@ struct Comparison {
 
 /// Channels whose reference moves less than this (m or rad, peak to peak) get no NRMS.
 inline constexpr double kStill = 1e-6;
+/// The same for forces (N): 1 N is 2e-5 of a static wheel load.
+inline constexpr double kStillForce = 1.0;
 
-/// Compares the recorded body DOF and wheel d_y channels of b against the
-/// reference a (same scene, same output rate).
+/// Compares the recorded channels of b against the reference a (same scene,
+/// same output rate): the body DOF, the wheels' d_y and their lateral and
+/// vertical forces on the rails, and with a flexible structure its monitors'
+/// displacements (structure.<name>.uy, .uz) and its springs' deformations and forces.
 Comparison compare_runs(const solver::Simulation& a, const solver::Simulation& b, const std::string& name_a,
                         const std::string& name_b);
 

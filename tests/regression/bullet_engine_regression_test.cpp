@@ -105,11 +105,36 @@ TEST(BulletEngineRegression, PaperExcitationAgreesWithTheModalSolverUntilDerailm
 
 TEST(BulletEngineRegression, UnknownSolverIsBadInput) {
   EXPECT_EQ(run("run " + kSource + "/scenes/undisturbed.xml --solver rigid --quiet"), 2);
-  // A flexible structure is not coupled to the Bullet engine yet: refused as input.
-  const auto dir = std::filesystem::temp_directory_path() / "quakerail-bullet-structure";
-  EXPECT_EQ(run("run " + kSource + "/scenes/bridge-resonance.xml --solver bullet --quiet --out " + dir.string()), 2);
-  std::filesystem::remove_all(dir);
   EXPECT_EQ(run("check " + kSource + "/scenes/undisturbed.xml --set solver.method=rigid"), 2);
+}
+
+// A flexible structure runs with the Bullet engine (it used to be refused):
+// `compare` on the four cars over the girder writes the structure's channels
+// in both runs and compares its monitor and the wheel forces. 1.6 s: the first
+// car on the girder from 0.84 s. Bounds as BulletStructure.GirderCrossing…
+TEST(BulletEngineRegression, CompareOnAFlexibleStructure) {
+  const auto dir = std::filesystem::temp_directory_path() / "quakerail-compare-bridge";
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(run("compare " + kSource + "/scenes/bridge-resonance.xml --quiet --out " + dir.string() +
+                " --set solver.duration=1.6s"),
+            0);
+  for (const char* solver : {"modal", "bullet"}) {
+    const auto summary = nlohmann::json::parse(read_all(dir / solver / "summary.json"));
+    EXPECT_EQ(summary["status"], "completed") << solver;
+    ASSERT_TRUE(summary.contains("structure")) << solver;
+    EXPECT_EQ(summary["structure"]["modes"], 12) << solver;
+    const std::string header = read_all(dir / solver / "timeseries.csv").substr(0, 100000);
+    EXPECT_NE(header.find("structure.midspan.uz"), std::string::npos) << solver;
+  }
+  const auto cmp = nlohmann::json::parse(read_all(dir / "compare.json"));
+  const double structure = cmp["worst_nrms"]["structure_vertical"].get<double>();
+  const double wheels = cmp["worst_nrms"]["wheel_vertical_force"].get<double>();
+  std::printf("bridge-resonance, 1.6 s: NRMS midspan uz %.2e, worst wheel vertical force %.4f\n", structure, wheels);
+  EXPECT_GE(structure, 0.0);
+  EXPECT_LT(structure, 0.005);
+  EXPECT_GE(wheels, 0.0);
+  EXPECT_LT(wheels, 0.03);
+  std::filesystem::remove_all(dir);
 }
 
 // The Bullet-only scene: derailment, landing on the slab, the car body
