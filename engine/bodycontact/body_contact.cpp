@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 
 #include "common/error.hpp"
 #include "geometry/triangle_mesh.hpp"
 #include "scene/document.hpp"
+#include "structure/flexible_structure.hpp"
 #include "vehicle/build_train.hpp"
 
 namespace quakerail::bodycontact {
@@ -55,7 +57,34 @@ void Surface::irregularity(double x, double* value, double* slope) const {
 BodyContactScratch::BodyContactScratch(const BodyContactModel& model)
     : pairs(model.points.size() * model.surfaces.size()),
       points(model.points.size()),
-      reactions(model.surfaces.size(), Eigen::Vector3d::Zero()) {}
+      reactions(model.surfaces.size(), Eigen::Vector3d::Zero()),
+      moving(model.surfaces.size()) {
+  for (size_t s = 0; s < model.surfaces.size(); ++s) {
+    const Surface& surface = model.surfaces[s];
+    if (!surface.attachment) continue;
+    MovingSurface& m = moving[s];
+    m.deformed = std::make_unique<ContactSurface>(surface.geometry.clone());
+    m.vertices = surface.geometry.vertices();
+    m.slot_displacement = Eigen::VectorXd::Zero(surface.attachment->translations.rows());
+    m.refitted_displacement = m.slot_displacement;
+    // FCL allocates its second vertex buffer on the first update: do it here,
+    // not in the time loop.
+    m.deformed->update_vertices(m.vertices);
+  }
+}
+
+void MovingSurface::refit(const ContactSurface& rest, const StructureAttachment& attachment) {
+  const auto& at_rest = rest.vertices();
+  for (size_t i = 0; i < at_rest.size(); ++i) {
+    Eigen::Vector3d u = Eigen::Vector3d::Zero();
+    for (int k = attachment.offsets[i]; k < attachment.offsets[i + 1]; ++k)
+      u += attachment.weights[k] *
+           refitted_displacement.segment<3>(3 * static_cast<Eigen::Index>(attachment.slots[k]));
+    vertices[i] = at_rest[i] + u;
+  }
+  deformed->update_vertices(vertices);
+  ++refits;
+}
 
 void censor_point_motion(const CensorPoint& point, const vehicle::TrainModel& train, double time,
                          const Eigen::VectorXd& x, const Eigen::VectorXd& v, Eigen::Vector3d* at,
@@ -72,6 +101,97 @@ void censor_point_motion(const CensorPoint& point, const vehicle::TrainModel& tr
   *rate = Eigen::Vector3d(train.speed, 0.0, 0.0) + u_rate + theta_rate.cross(r);
 }
 
+namespace {
+
+/// The force law at a located contact: C at `at` moving at `rate` against the
+/// wall point `wall` with normal n (towards the track) moving at `wall_rate`;
+/// x: C's track position for the wall irregularity.
+void apply_law(const Surface& surface, double x, const Eigen::Vector3d& at, const Eigen::Vector3d& rate,
+               const Eigen::Vector3d& wall, const Eigen::Vector3d& n, const Eigen::Vector3d& wall_rate,
+               PairResult& out) {
+  double epsilon, epsilon_slope;
+  surface.irregularity(x, &epsilon, &epsilon_slope);
+  const Eigen::Vector3d relative = rate - wall_rate;
+  // δ_C (eq. 9): how far C lies behind Γ moved by ε_Γ along its normal.
+  out.delta = (wall - at).dot(n) + epsilon;
+  out.delta_rate = -relative.dot(n) + epsilon_slope * rate.x();
+  out.contact_point = wall + epsilon * n;
+  if (out.delta <= 0.0) return;
+  const ContactLaw& law = surface.law;
+  const double normal = std::max(0.0, law.table_force(out.delta) + law.damping * out.delta_rate);
+  if (normal <= 0.0) return;  // separating faster than the damper allows: no pull
+  out.in_contact = true;
+  out.normal_force = normal;
+  // Friction along Γ against C's sliding velocity relative to the wall,
+  // smoothed below the regularisation speed.
+  const Eigen::Vector3d sliding = relative - relative.dot(n) * n;
+  const double speed = sliding.norm();
+  const double reg = law.regularisation_speed;
+  Eigen::Vector3d friction = Eigen::Vector3d::Zero();
+  if (speed > 0.0) friction = -law.friction * normal * sliding / std::sqrt(speed * speed + reg * reg);
+  out.friction_force = friction.norm();
+  out.force_on_body = normal * n + friction;
+}
+
+Eigen::Vector3d barycentric(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                            const Eigen::Vector3d& c) {
+  const Eigen::Vector3d e0 = b - a, e1 = c - a, e2 = p - a;
+  const double d00 = e0.dot(e0), d01 = e0.dot(e1), d11 = e1.dot(e1), d20 = e2.dot(e0), d21 = e2.dot(e1);
+  const double det = d00 * d11 - d01 * d01;
+  if (!(det > 0.0)) return {1.0, 0.0, 0.0};
+  const double w1 = (d11 * d20 - d01 * d21) / det, w2 = (d00 * d21 - d01 * d20) / det;
+  return {1.0 - w1 - w2, w1, w2};
+}
+
+/// One censor point against a Γ on a flexible structure, at the current modal
+/// coordinates q and rates q̇. The lines L1, L2 and the ends of Γ are material:
+/// whether C lies inside Γ is decided on Γ at rest. So the closest point found
+/// on `lookup` (Γ moved at the step's start, or at rest far from it) gives the
+/// wall's displacement u there; C − u is looked up on Γ at rest (flat faces,
+/// where "the offset is along the normal" is a sound test, as it is not on a
+/// dented, faceted wall); the wall point, normal and velocity at that material
+/// point follow from q and q̇.
+void evaluate_attached_pair(const Surface& surface, const ContactSurface& lookup, bool lookup_at_rest,
+                            const Eigen::Vector3d& at, const Eigen::Vector3d& rate,
+                            const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& q_rate,
+                            SurfaceQuery& query, PairResult& out) {
+  out = PairResult{};
+  const StructureAttachment& attachment = *surface.attachment;
+  const ContactSurface& rest_surface = surface.geometry;
+  const auto& rest = rest_surface.vertices();
+  auto displacement_at = [&](const Eigen::Vector3i& t, const Eigen::Vector3d& w,
+                             const Eigen::Ref<const Eigen::VectorXd>& modal) {
+    Eigen::Vector3d u = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) u += w[k] * attachment.vertex_displacement(t[k], modal);
+    return u;
+  };
+  SurfacePoint sp;
+  lookup.closest_point(at, query, sp);
+  if (!sp.found) return;
+  if (!lookup_at_rest) {
+    const Eigen::Vector3i& t = lookup.triangles()[sp.triangle];
+    const auto& moved = lookup.vertices();
+    const Eigen::Vector3d u = displacement_at(t, barycentric(sp.point, moved[t[0]], moved[t[1]], moved[t[2]]), q);
+    rest_surface.closest_point(at - u, query, sp);
+    if (!sp.found) return;
+  }
+  const Eigen::Vector3i& t = rest_surface.triangles()[sp.triangle];
+  out.triangle = sp.triangle;
+  out.weights = barycentric(sp.point, rest[t[0]], rest[t[1]], rest[t[2]]);
+  Eigen::Vector3d corner[3];
+  for (int k = 0; k < 3; ++k) corner[k] = rest[t[k]] + attachment.vertex_displacement(t[k], q);
+  const Eigen::Vector3d wall = out.weights[0] * corner[0] + out.weights[1] * corner[1] + out.weights[2] * corner[2];
+  const Eigen::Vector3d wall_rate = displacement_at(t, out.weights, q_rate);
+  Eigen::Vector3d n = (corner[1] - corner[0]).cross(corner[2] - corner[0]);
+  n = n.norm() > 0.0 ? Eigen::Vector3d(n.normalized()) : sp.normal;
+  out.distance = (at - wall).norm();
+  out.inside = sp.projects_inside;
+  if (!out.inside) return;
+  apply_law(surface, at.x(), at, rate, wall, n, wall_rate, out);
+}
+
+}  // namespace
+
 void evaluate_pair(const Surface& surface, const Eigen::Vector3d& at, const Eigen::Vector3d& rate,
                    SurfaceQuery& query, PairResult& out) {
   out = PairResult{};
@@ -85,36 +205,47 @@ void evaluate_pair(const Surface& surface, const Eigen::Vector3d& at, const Eige
   if (!sp.found) return;
   out.distance = sp.distance;
   out.inside = sp.projects_inside;
+  out.triangle = sp.triangle;
   if (!out.inside) return;
-  double epsilon, epsilon_slope;
-  surface.irregularity(at.x(), &epsilon, &epsilon_slope);
-  const Eigen::Vector3d& n = sp.normal;
-  // δ_C (eq. 9): how far C lies behind Γ moved by ε_Γ along its normal.
-  out.delta = (sp.point - local).dot(n) + epsilon;
-  out.delta_rate = -rate.dot(n) + epsilon_slope * rate.x();
-  out.contact_point = sp.point + (at - local) + epsilon * n;
-  if (out.delta <= 0.0) return;
-  const ContactLaw& law = surface.law;
-  const double normal = std::max(0.0, law.table_force(out.delta) + law.damping * out.delta_rate);
-  if (normal <= 0.0) return;  // separating faster than the damper allows: no pull
-  out.in_contact = true;
-  out.normal_force = normal;
-  // Friction along Γ against the sliding velocity of C (the wall is fixed
-  // relative to the ground), smoothed below the regularisation speed.
-  const Eigen::Vector3d sliding = rate - rate.dot(n) * n;
-  const double speed = sliding.norm();
-  const double reg = law.regularisation_speed;
-  Eigen::Vector3d friction = Eigen::Vector3d::Zero();
-  if (speed > 0.0) friction = -law.friction * normal * sliding / std::sqrt(speed * speed + reg * reg);
-  out.friction_force = friction.norm();
-  out.force_on_body = normal * n + friction;
+  // The wall is fixed relative to the ground.
+  apply_law(surface, at.x(), local, rate, sp.point, sp.normal, Eigen::Vector3d::Zero(), out);
+  out.contact_point += at - local;
 }
 
 void add_body_contact_forces(const BodyContactModel& model, const vehicle::TrainModel& train, double time,
                              const Eigen::VectorXd& x, const Eigen::VectorXd& v, BodyContactScratch& scratch,
                              Eigen::VectorXd& Q) {
   const size_t surfaces = model.surfaces.size();
+  const Eigen::Index train_dofs = train.dof_count;
   for (Eigen::Vector3d& r : scratch.reactions) r.setZero();
+
+  // Γ on a flexible structure: once per time step, whether a censor point is
+  // near, and if so whether the moved copy must follow the structure.
+  for (size_t s = 0; s < surfaces; ++s) {
+    const Surface& surface = model.surfaces[s];
+    MovingSurface& m = scratch.moving[s];
+    if (!surface.attachment || time == m.time) continue;
+    const StructureAttachment& attachment = *surface.attachment;
+    if (x.size() != train_dofs + attachment.mode_count())
+      throw std::logic_error("add_body_contact_forces: a contact surface on the structure needs its " +
+                             std::to_string(attachment.mode_count()) + " modal coordinates after the train's DOF");
+    m.time = time;
+    double nearest = 1e300;
+    for (const CensorPoint& point : model.points) {
+      Eigen::Vector3d at, rate;
+      censor_point_motion(point, train, time, x, v, &at, &rate);
+      SurfacePoint sp;
+      surface.geometry.closest_point(at, scratch.query, sp);
+      if (sp.found) nearest = std::min(nearest, sp.distance);
+    }
+    m.near = nearest < kRefitDistance;
+    if (!m.near) continue;
+    m.slot_displacement.noalias() = attachment.translations * x.tail(attachment.mode_count());
+    if ((m.slot_displacement - m.refitted_displacement).cwiseAbs().maxCoeff() <= kRefitTolerance) continue;
+    m.refitted_displacement = m.slot_displacement;
+    m.refit(surface.geometry, attachment);
+  }
+
   for (size_t p = 0; p < model.points.size(); ++p) {
     const CensorPoint& point = model.points[p];
     Eigen::Vector3d at, rate;
@@ -126,8 +257,16 @@ void add_body_contact_forces(const BodyContactModel& model, const vehicle::Train
     double largest_force = 0.0;
     Eigen::Vector3d force = Eigen::Vector3d::Zero();
     for (size_t s = 0; s < surfaces; ++s) {
+      const Surface& surface = model.surfaces[s];
       PairResult& pair = scratch.pairs[p * surfaces + s];
-      evaluate_pair(model.surfaces[s], at, rate, scratch.query, pair);
+      if (surface.attachment) {
+        const MovingSurface& m = scratch.moving[s];
+        const int modes = surface.attachment->mode_count();
+        evaluate_attached_pair(surface, m.near ? *m.deformed : surface.geometry, !m.near, at, rate,
+                               x.tail(modes), v.tail(modes), scratch.query, pair);
+      } else {
+        evaluate_pair(surface, at, rate, scratch.query, pair);
+      }
       nearest = std::min(nearest, pair.distance);
       if (pair.inside) summary.delta = std::max(summary.delta, pair.delta);
       if (!pair.in_contact) continue;
@@ -138,6 +277,14 @@ void add_body_contact_forces(const BodyContactModel& model, const vehicle::Train
       }
       force += pair.force_on_body;
       scratch.reactions[s] -= pair.force_on_body;
+      if (surface.attachment) {
+        // The opposite force on the structure at the contact point, through
+        // the same interpolation that moves Γ (Qᵀq̇ = −F·u̇_Γ).
+        const StructureAttachment& attachment = *surface.attachment;
+        const Eigen::Vector3i& t = surface.geometry.triangles()[pair.triangle];  // the same in the moved copy
+        auto modal_force = Q.tail(attachment.mode_count());
+        for (int k = 0; k < 3; ++k) attachment.add_vertex_force(t[k], pair.weights[k], -pair.force_on_body, modal_force);
+      }
     }
     if (summary.delta == -1e300) summary.delta = surfaces > 0 ? -nearest : 0.0;
     if (force.isZero(0.0)) continue;
@@ -219,16 +366,27 @@ ContactLaw law_from(const scene::Node* node) {
   return law;
 }
 
-Surface surface_from(const scene::Node& node) {
-  const std::string file = node.path("mesh");
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec))
-    throw node.error("mesh", "mesh file '" + file + "' not found: expected an existing file");
+/// Γ of one <contact-surface>: from its mesh, or from the faces of the
+/// flexible structure (`faces`, null on a rigid structure), attached to it.
+Surface surface_from(const scene::Node& node, const structure::FlexibleStructure* structure,
+                     const StructureFaces* faces) {
   geometry::TriangleMesh mesh;
-  try {
-    mesh = geometry::load_mesh(file);
-  } catch (const InputError& e) {
-    throw node.error("mesh", "'" + file + "': " + e.message());
+  const bool own_mesh = node.given("mesh");
+  if (own_mesh) {
+    const std::string file = node.path("mesh");
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(file, ec))
+      throw node.error("mesh", "mesh file '" + file + "' not found: expected an existing file");
+    try {
+      mesh = geometry::load_mesh(file);
+    } catch (const InputError& e) {
+      throw node.error("mesh", "'" + file + "': " + e.message());
+    }
+  } else if (faces) {
+    mesh = faces->mesh;
+  } else {
+    throw node.error("expected a mesh=\"...\" for the walls of a rigid structure (Γ from the structure's own "
+                     "faces needs <structure kind=\"modal\">)");
   }
   SurfaceDefinition d;
   d.side = node.text("side") == "left" ? WallSide::Left : WallSide::Right;
@@ -245,7 +403,19 @@ Surface surface_from(const scene::Node& node) {
                 throw node.error(what.rfind("upper", 0) == 0 ? "upper" : "lower", what);
               }
             }(),
-            node.number("repeat"), {}, law_from(node.child("contact-law"))};
+            node.number("repeat"), {}, law_from(node.child("contact-law")), nullptr};
+  if (structure) {
+    if (s.repeat > 0.0)
+      throw node.error("repeat", "Γ on a flexible structure follows its nodes and does not repeat: expected "
+                                 "repeat=\"0 m\" (the structure covers the whole length)");
+    try {
+      s.attachment = std::make_shared<const StructureAttachment>(
+          own_mesh ? attach_to_structure(s.geometry, mesh, *faces, structure->basis, node.number("attach-distance"))
+                   : attach_to_faces(s.geometry, *faces, structure->basis));
+    } catch (const std::invalid_argument& e) {
+      throw node.error("mesh", std::string("'") + node.path("mesh") + "': " + e.what());
+    }
+  }
   for (const scene::Node* i : node.children("wall-irregularity")) {
     WallIrregularity w;
     w.offset = i->number("offset");
@@ -261,15 +431,18 @@ Surface surface_from(const scene::Node& node) {
 }  // namespace
 
 std::shared_ptr<const BodyContactModel> build_body_contact(const scene::Node& scene,
-                                                           const vehicle::TrainModel& train) {
+                                                           const vehicle::TrainModel& train,
+                                                           const structure::FlexibleStructure* flexible) {
   const scene::Node* structure = scene.child("structure");
   if (!structure || structure->children("contact-surface").empty()) return nullptr;
   auto model = std::make_shared<BodyContactModel>();
+  std::optional<StructureFaces> faces;
+  if (flexible) faces = structure_faces(flexible->model);
   for (const scene::Node* node : structure->children("contact-surface")) {
     for (const Surface& other : model->surfaces)
       if (other.name == node->text("name"))
         throw node->error("name", "a <contact-surface> named '" + other.name + "' already exists");
-    model->surfaces.push_back(surface_from(*node));
+    model->surfaces.push_back(surface_from(*node, flexible, faces ? &*faces : nullptr));
   }
 
   // Vehicles of the cars in order (as build_train numbers them).

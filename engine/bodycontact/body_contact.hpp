@@ -5,15 +5,20 @@
 // from a table, plus contact damping and friction along Γ. Solver-independent:
 // a function of (t, x, ẋ) adding generalised forces on the car bodies' DOF.
 #include <Eigen/Dense>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "bodycontact/contact_surface.hpp"
+#include "bodycontact/structure_attachment.hpp"
 #include "vehicle/train_model.hpp"
 
 namespace quakerail::scene {
 class Node;
+}
+namespace quakerail::structure {
+struct FlexibleStructure;
 }
 
 namespace quakerail::bodycontact {
@@ -59,6 +64,9 @@ struct Surface {
   double repeat = 0.0;           ///< m: Γ repeats along the rail with this period (0: once)
   std::vector<WallIrregularity> irregularities;
   ContactLaw law;
+  /// Set when Γ lies on a flexible structure: it follows the structure's modes
+  /// (the modal coordinates after the train's DOF) and the contact force loads them.
+  std::shared_ptr<const StructureAttachment> attachment;
   /// Σ ε_Γ(x) and its slope dε_Γ/dx at track position x.
   void irregularity(double x, double* value, double* slope) const;
 };
@@ -79,6 +87,8 @@ struct PairResult {
   Eigen::Vector3d force_on_body{0, 0, 0};   ///< N, track frame
   Eigen::Vector3d contact_point{0, 0, 0};   ///< on Γ, track frame (m)
   double distance = 0.0;    ///< m, from C to Γ
+  int triangle = -1;        ///< Γ's triangle of the closest point
+  Eigen::Vector3d weights{0, 0, 0};  ///< barycentric coordinates of the closest point in it
 };
 
 /// Per censor point, over all surfaces.
@@ -88,20 +98,49 @@ struct PointResult {
   int surface = -1;     ///< surface in contact (largest force), −1 none
 };
 
+/// A Γ on a flexible structure during a run: a copy whose BVH follows the
+/// deforming structure, refitted when Γ has moved by more than
+/// kRefitTolerance since the last refit (and only while a censor point is near).
+struct MovingSurface {
+  std::unique_ptr<ContactSurface> deformed;  ///< Γ at the last refit
+  std::vector<Eigen::Vector3d> vertices;      ///< buffer for the moved vertices
+  Eigen::VectorXd slot_displacement;          ///< node translations now (3 per attachment slot)
+  Eigen::VectorXd refitted_displacement;      ///< the same at the last refit (the state of `deformed`)
+  double time = std::numeric_limits<double>::quiet_NaN();  ///< time of the geometry chosen
+  bool near = false;  ///< a censor point is within kRefitDistance: queries go to `deformed` first
+  long refits = 0;
+  /// Moves `deformed` to the structure's displacement `refitted_displacement` and refits its BVH.
+  void refit(const ContactSurface& rest, const StructureAttachment& attachment);
+};
+
 /// Preallocated buffers (no allocation in the time loop).
 struct BodyContactScratch {
   SurfaceQuery query;
   std::vector<PairResult> pairs;      ///< point-major: pairs[p · surfaces + s]
   std::vector<PointResult> points;
   std::vector<Eigen::Vector3d> reactions;  ///< per surface: force on the structure (N, track frame)
+  std::vector<MovingSurface> moving;        ///< per surface (used for attached ones)
   explicit BodyContactScratch(const BodyContactModel& model);
   BodyContactScratch() = default;
 };
 
+/// A censor point farther than this from a Γ on a flexible structure is
+/// looked up on Γ at rest: the structure moves Γ by millimetres to
+/// centimetres, far less than this, so the same face is found. Nearer, the
+/// moved Γ locates the material point nearest to C, and
+inline constexpr double kRefitDistance = 1.0;  // m
+/// the moved Γ is refitted once it has moved by more than this since its last
+/// refit: it only locates that material point, which is then found again on
+/// Γ at rest, so a BVH this stale shifts the point by about as much along a
+/// flat wall. Refitting the OBBRSS tree every step cost most of a run (measured,
+/// docs/performance.md).
+inline constexpr double kRefitTolerance = 1e-3;  // m
+
 /// Adds the contact forces on the car bodies to Q (generalised, through the
 /// small-angle kinematics u_C = u + θ × r) and fills scratch with δ_C, F_C and
-/// the reactions on the structure. The structure is rigid (Γ fixed relative
-/// to the ground).
+/// the reactions on the structure. A Γ without attachment is fixed relative to
+/// the ground; an attached Γ moves with the modal coordinates that follow the
+/// train's DOF in x and v, and its reactions are added to the same entries of Q.
 void add_body_contact_forces(const BodyContactModel& model, const vehicle::TrainModel& train, double time,
                              const Eigen::VectorXd& position, const Eigen::VectorXd& velocity,
                              BodyContactScratch& scratch, Eigen::VectorXd& generalised_force);
@@ -116,11 +155,13 @@ void evaluate_pair(const Surface& surface, const Eigen::Vector3d& at, const Eige
                    SurfaceQuery& query, PairResult& out);
 
 /// Compile phase: the censor points of every car (<carbody><censor-point>, or
-/// the four corners at CG height) and the <structure>'s <contact-surface>s.
-/// Null when the structure has no contact surface. Throws InputError at the
-/// scene line of a bad value.
+/// the four corners at CG height) and the <structure>'s <contact-surface>s,
+/// attached to `structure` when it is flexible (non-null). Null when the
+/// structure has no contact surface. Throws InputError at the scene line of a
+/// bad value.
 std::shared_ptr<const BodyContactModel> build_body_contact(const scene::Node& scene,
-                                                           const vehicle::TrainModel& train);
+                                                           const vehicle::TrainModel& train,
+                                                           const structure::FlexibleStructure* structure = nullptr);
 
 /// Contact start/end and peak force per censor point over a run.
 class ContactMonitor {

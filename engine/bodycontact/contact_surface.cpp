@@ -20,16 +20,25 @@ std::string metres(double v) {
   return buffer;
 }
 
+/// A polygon corner and its barycentric coordinates in the mesh triangle it came from.
+struct Corner {
+  Eigen::Vector3d point;
+  Eigen::Vector3d weights;
+};
+
 /// Keeps the part of a convex polygon on the side where sign·(z − level) ≥ 0.
-std::vector<Eigen::Vector3d> clip_at_height(const std::vector<Eigen::Vector3d>& polygon, double level, double sign) {
-  std::vector<Eigen::Vector3d> out;
+std::vector<Corner> clip_at_height(const std::vector<Corner>& polygon, double level, double sign) {
+  std::vector<Corner> out;
   const size_t n = polygon.size();
   for (size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d& a = polygon[i];
-    const Eigen::Vector3d& b = polygon[(i + 1) % n];
-    const double da = sign * (a.z() - level), db = sign * (b.z() - level);
+    const Corner& a = polygon[i];
+    const Corner& b = polygon[(i + 1) % n];
+    const double da = sign * (a.point.z() - level), db = sign * (b.point.z() - level);
     if (da >= 0) out.push_back(a);
-    if ((da >= 0) != (db >= 0)) out.push_back(a + (b - a) * (da / (da - db)));
+    if ((da >= 0) != (db >= 0)) {
+      const double f = da / (da - db);
+      out.push_back({a.point + (b.point - a.point) * f, a.weights + (b.weights - a.weights) * f});
+    }
   }
   return out;
 }
@@ -73,12 +82,16 @@ ContactSurface::ContactSurface(const geometry::TriangleMesh& mesh, const Surface
     if (side * centroid_y <= 0.0 || -side * normal.y() < definition.facing_cosine) continue;
     faces_bottom_ = std::min({faces_bottom_, a.z(), b.z(), c.z()});
     faces_top_ = std::max({faces_top_, a.z(), b.z(), c.z()});
-    std::vector<Eigen::Vector3d> polygon{a, b, c};
+    std::vector<Corner> polygon{{a, {1, 0, 0}}, {b, {0, 1, 0}}, {c, {0, 0, 1}}};
     polygon = clip_at_height(polygon, definition.lower, +1.0);
     polygon = clip_at_height(polygon, definition.upper, -1.0);
     if (polygon.size() < 3) continue;
     const int first = static_cast<int>(vertices_.size());
-    vertices_.insert(vertices_.end(), polygon.begin(), polygon.end());
+    const int mesh_triangle = static_cast<int>(&t - mesh.triangles.data());
+    for (const Corner& corner : polygon) {
+      vertices_.push_back(corner.point);
+      vertex_sources_.push_back({mesh_triangle, corner.weights});
+    }
     for (size_t k = 1; k + 1 < polygon.size(); ++k) {
       triangles_.emplace_back(first, first + static_cast<int>(k), first + static_cast<int>(k) + 1);
       triangle_normals_.push_back(normal);
@@ -117,6 +130,22 @@ ContactSurface::ContactSurface(const geometry::TriangleMesh& mesh, const Surface
     probe_ = point;
   }
   build_bvh();
+}
+
+ContactSurface ContactSurface::clone() const {
+  ContactSurface copy;
+  copy.definition_ = definition_;
+  copy.vertices_ = vertices_;
+  copy.vertex_sources_ = vertex_sources_;
+  copy.triangles_ = triangles_;
+  copy.triangle_normals_ = triangle_normals_;
+  copy.faces_bottom_ = faces_bottom_;
+  copy.faces_top_ = faces_top_;
+  copy.x_min_ = x_min_;
+  copy.x_max_ = x_max_;
+  copy.probe_ = probe_;  // never modified: shared
+  copy.build_bvh();
+  return copy;
 }
 
 void ContactSurface::build_bvh() {

@@ -76,12 +76,26 @@ class ContactSurface {
   /// Closest point of Γ to `query` (track frame). Allocation-free.
   void closest_point(const Eigen::Vector3d& query, SurfaceQuery& scratch, SurfacePoint& out) const;
 
+  /// A deep copy with its own BVH (to be moved and refitted independently).
+  ContactSurface clone() const;
+
+  /// Where a vertex of Γ came from: a triangle of the mesh Γ was built from and
+  /// its barycentric coordinates there (faces clipped at L1 and L2 give new
+  /// vertices inside the mesh's triangles).
+  struct VertexSource {
+    int mesh_triangle = -1;
+    Eigen::Vector3d weights{0, 0, 0};
+  };
+
   /// Moves Γ's vertices (same count and order as vertices()) and refits the
   /// BVH: for a structure that deforms (u_Γ from its nodal displacements).
   void update_vertices(const std::vector<Eigen::Vector3d>& moved);
 
   const std::vector<Eigen::Vector3d>& vertices() const { return vertices_; }
   const std::vector<Eigen::Vector3i>& triangles() const { return triangles_; }
+  const std::vector<VertexSource>& vertex_sources() const { return vertex_sources_; }
+  /// Unit normal of triangle i, towards the track.
+  const Eigen::Vector3d& triangle_normal(int i) const { return triangle_normals_[i]; }
   const SurfaceDefinition& definition() const { return definition_; }
   /// Height range of the mesh's faces that face the track on this side (m).
   double faces_bottom() const { return faces_bottom_; }
@@ -91,9 +105,11 @@ class ContactSurface {
   double x_max() const { return x_max_; }
 
  private:
+  ContactSurface() = default;
   void build_bvh();
   SurfaceDefinition definition_;
   std::vector<Eigen::Vector3d> vertices_;
+  std::vector<VertexSource> vertex_sources_;
   std::vector<Eigen::Vector3i> triangles_;
   std::vector<Eigen::Vector3d> triangle_normals_;  ///< outward (towards the track)
   double faces_bottom_ = 0.0, faces_top_ = 0.0, x_min_ = 0.0, x_max_ = 0.0;

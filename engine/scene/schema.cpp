@@ -535,9 +535,15 @@ std::vector<ElementSpec> build_schema() {
                "Contact surface Γ for the car body's censor points (paper §4.2): the faces of a mesh on "
                "one side of the track that face the track, between the lines L1 ('lower') and L2 "
                "('upper') along the rail. The mesh is in the track frame (x along the track, y left, z "
-               "up from rail top) and moves with the structure.",
+               "up from rail top) and moves with the ground. On a flexible structure (kind=\"modal\") Γ "
+               "also follows the structure's deformation and loads it with the contact force: without "
+               "'mesh', Γ is taken from the structure's own shell faces (at the face towards the track) "
+               "and solid boundary faces; a 'mesh' is bound to the nearest shell or solid faces.",
                {text("name", "", "Name, e.g. right-wall (channels, events).", true),
-                path("mesh", "Surface mesh (OBJ, STL, glTF, PLY).", true),
+                path("mesh", "Surface mesh (OBJ, STL, glTF, PLY); required on a rigid structure.", false),
+                non_negative("attach-distance", dim::length, "0.5 m",
+                             "With 'mesh' on a flexible structure: the farthest a mesh vertex may lie from "
+                             "the structure's faces it follows."),
                 choice("side", "left|right", "", "Wall side: left (y > 0) or right (y < 0)."),
                 required("lower", dim::length, "L1: lower bound of Γ above rail top."),
                 required("upper", dim::length, "L2: upper bound of Γ above rail top."),

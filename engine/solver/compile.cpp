@@ -177,7 +177,6 @@ Model compile(const scene::Node& scene) {
   }
 
   m.train = vehicle::build_train(scene, *m.track.wheel_rail);
-  m.body_contact = bodycontact::build_body_contact(scene, m.train);
   if (const scene::Node* st = scene.child("structure"); st && st->text("kind") == "modal")
     m.structure = structure::build_flexible_structure(*st, m.train.half_spacing);
   else if (st)
@@ -185,6 +184,7 @@ Model compile(const scene::Node& scene) {
       if (const scene::Node* c = st->child(only_modal))
         throw c->error(std::string("<") + only_modal + "> belongs to a flexible structure: expected <structure "
                        "kind=\"modal\">, found kind=\"" + st->text("kind") + "\"");
+  m.body_contact = bodycontact::build_body_contact(scene, m.train, m.structure.get());
 
   if (const scene::Node* e = scene.child("excitation")) {
     m.ground.lateral = history_of(e->child("lateral"));

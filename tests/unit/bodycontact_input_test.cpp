@@ -24,6 +24,9 @@ const Case kCases[] = {
     {"body-mesh-missing.xml", 7, "mesh file"},
     {"body-mesh-empty.xml", 7, "empty mesh: expected triangles"},
     {"body-table-not-monotone.xml", 11, "expected a force table monotone in δ (increasing), found 15000 N"},
+    {"body-no-mesh-rigid.xml", 7, "expected a mesh=\"...\" for the walls of a rigid structure"},
+    {"body-repeat-flexible.xml", 8, "attribute 'repeat': Γ on a flexible structure follows its nodes and does not repeat"},
+    {"body-mesh-off-structure.xml", 8, "is 25.001 m from the nearest shell or solid face of the structure"},
     {"body-censor-outside.xml", 7, "censor point C9 at (14 m, 1.69 m, 0 m) from the CG is outside the car body's bounding box"},
 };
 

@@ -1,0 +1,11 @@
+<?xml version="1.0"?>
+<scene name="mesh-off-structure">
+  <include file="../../../scenes/vehicles/shinkansen.xml"/>
+  <train speed="300 km/h"><car/></train>
+  <track/>
+  <structure kind="modal" modes="10">
+    <viaduct blocks="1" spans-per-block="3" span="10 m" deck-width="11.6 m" wall-height="3 m"/>
+    <contact-surface name="right-wall" side="right" mesh="../../../meshes/viaduct_deck.obj"
+                     lower="0 m" upper="2.4 m"/>
+  </structure>
+</scene>
