@@ -131,6 +131,9 @@ CLI::App* add_render_command(CLI::App& app, RenderCommand& c) {
   s->add_option("--fps", c.fps, "Video frame rate (default: real time, 1/every)");
   s->add_option("--meshes", c.meshes, "Mesh directory (default $QUAKERAIL_MESHES or the project's meshes/)");
   s->add_flag("--no-overlay", c.no_overlay, "No text overlay");
+  s->add_option("--deformation-scale", c.deformation_scale,
+                "Factor on a flexible structure's displacements, drawn from its mode shapes and modal coordinates "
+                "(default 1; the train is drawn as recorded)");
   return s;
 }
 
@@ -161,7 +164,10 @@ int run_render(const RenderCommand& c) {
   if (!c.video.empty() && !on_path("ffmpeg"))
     throw InputError({"--video", 0}, "expected ffmpeg on PATH to encode \"" + c.video +
                                          "\" (Debian package ffmpeg), found none; render without --video for PNG frames");
+  if (!std::isfinite(c.deformation_scale))
+    throw InputError({"--deformation-scale", 0}, "expected a finite factor, found " + std::to_string(c.deformation_scale));
   const render::RunRecording run = render::read_run(c.run_directory);
+  for (const std::string& note : run.notes) std::cerr << "quakerail: render: " << note << "\n";
   const double from = c.from.empty() ? run.start_time() : parse_time(c.from, "--from");
   const double to = c.to.empty() ? run.end_time() : parse_time(c.to, "--to");
   if (to < from)
@@ -173,7 +179,8 @@ int run_render(const RenderCommand& c) {
                                         std::to_string(to) + " s");
   const std::string out = c.out.empty() ? (fs::path(c.run_directory) / "frames").string() : c.out;
   fs::create_directories(out);
-  render::RunFrameRenderer renderer(run, mesh_directory(c.meshes), settings, camera, !c.no_overlay);
+  render::RunFrameRenderer renderer(run, mesh_directory(c.meshes), settings, camera, !c.no_overlay,
+                                    c.deformation_scale);
 
   const auto start = std::chrono::steady_clock::now();
   const long count = static_cast<long>(std::floor((to - from) / every + 1e-9)) + 1;

@@ -18,6 +18,7 @@ struct RenderCommand {
   double fps = 0.0;   ///< video frame rate; 0: real time (1/every)
   std::string meshes; ///< mesh directory; default $QUAKERAIL_MESHES or the project's meshes/
   bool no_overlay = false;
+  double deformation_scale = 1.0;  ///< factor on a flexible structure's displacements
 };
 
 struct PlotCommand {

@@ -8,6 +8,7 @@
 
 #include "bodycontact/body_contact.hpp"
 #include "common/constants.hpp"
+#include "render/structure_drawing.hpp"
 #include "structure/flexible_structure.hpp"
 
 namespace quakerail::output {
@@ -124,8 +125,10 @@ std::string render_json(const solver::Simulation& sim) {
     bodies.push_back({{"name", b.name}, {"kind", kind}, {"mesh", mesh},
                       {"x_m", t.car_start[b.car] + b.x_offset}, {"z_m", b.cg_height}});
   }
-  // The structure is rigid: rails on the deck ("viaduct_deck.obj"), drawn
-  // with its side walls when the scene has contact surfaces, else the slab only.
+  // The rigid structure: rails on the deck ("viaduct_deck.obj"), drawn with
+  // its side walls when the scene has contact surfaces, else the slab only. A
+  // flexible structure is drawn deformed from structure.bin; the deck and rails
+  // remain where the track lies on rigid ground.
   // Censor points: position in the car-body frame, from the CG (m).
   const auto& contact = sim.model().body_contact;
   json censor_points = json::array();
@@ -134,6 +137,9 @@ std::string render_json(const solver::Simulation& sim) {
       censor_points.push_back({{"name", p.name}, {"position_m", {p.arm.x(), p.arm.y(), p.arm.z()}}});
   json structure = {{"meshes", {"rails.obj"}}, {"deck", "viaduct_deck.obj"},
                     {"walls", contact != nullptr && !contact->surfaces.empty()}, {"segment_length_m", 50.0}};
+  if (sim.model().structure)
+    structure["flexible"] = {{"file", kStructureDrawingFile}, {"modes", sim.model().structure->mode_count()},
+                             {"coordinates", "structure.q"}};
   json j = {{"format", 1}, {"speed_m_per_s", t.speed}, {"bodies", bodies}, {"structure", structure},
             {"censor_points", censor_points}};
   return j.dump(2) + "\n";
@@ -154,6 +160,14 @@ void write_run_directory(const std::string& directory, const solver::Simulation&
     ev << e.time << "," << e.kind << "," << e.car << "," << e.wheelset << "," << e.wheel << "," << e.side << ","
        << e.value << "," << e.unit << "\n";
   write_file_atomically((fs::path(directory) / "events.csv").string(), ev.str());
+  // The flexible structure's drawing before render.json, which names it (a
+  // rigid run's directory keeps none from an earlier run).
+  const fs::path drawing = fs::path(directory) / kStructureDrawingFile;
+  if (sim.model().structure)
+    write_file_atomically(drawing.string(),
+                          render::encode_structure_drawing(render::drawable_structure(*sim.model().structure)));
+  else
+    fs::remove(drawing, ignore);
   write_file_atomically((fs::path(directory) / "render.json").string(), render_json(sim));
   write_file_atomically((fs::path(directory) / "summary.json").string(), summary_json(sim, r, info));
 }

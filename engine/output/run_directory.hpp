@@ -1,5 +1,6 @@
 #pragma once
-// The results of a run on disk: summary.json, events.csv, timeseries.csv, render.json.
+// The results of a run on disk: summary.json, events.csv, timeseries.csv,
+// render.json and, with a flexible structure, structure.bin.
 #include <string>
 #include <vector>
 
@@ -18,6 +19,9 @@ struct RunInfo {
 /// run completed or failed.
 void write_run_directory(const std::string& directory, const solver::Simulation& simulation,
                          const solver::RunResult& result, const RunInfo& info);
+
+/// The flexible structure's drawable geometry and mode shapes (render/structure_drawing.hpp).
+inline constexpr const char* kStructureDrawingFile = "structure.bin";
 
 /// render.json: body nominal positions and meshes for `quakerail render`.
 std::string render_json(const solver::Simulation& simulation);

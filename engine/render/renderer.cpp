@@ -196,7 +196,8 @@ void set_lights() {
 
 }  // namespace
 
-const Image& OffscreenRenderer::render(const Camera& camera, std::span<const DrawItem> items) {
+const Image& OffscreenRenderer::render(const Camera& camera, std::span<const DrawItem> items,
+                                       std::span<const Eigen::Vector4d> clip_planes) {
   Context& c = *context_;
   if (!OSMesaMakeCurrent(c.context, c.buffer.data(), GL_UNSIGNED_BYTE, c.width, c.height))
     throw std::runtime_error("OSMesa: cannot make the offscreen context current");
@@ -222,6 +223,14 @@ const Image& OffscreenRenderer::render(const Camera& camera, std::span<const Dra
   glMatrixMode(GL_MODELVIEW);
   glLoadMatrixd(view.data());
   set_lights();
+  if (clip_planes.size() > 4) throw std::invalid_argument("render: at most 4 clip planes");
+  // Given with the view matrix loaded, so that they are fixed in the world.
+  for (std::size_t p = 0; p < clip_planes.size(); ++p)
+    glClipPlane(GL_CLIP_PLANE0 + static_cast<GLenum>(p), clip_planes[p].data());
+  auto clip = [&](bool on) {
+    for (std::size_t p = 0; p < clip_planes.size(); ++p)
+      on ? glEnable(GL_CLIP_PLANE0 + static_cast<GLenum>(p)) : glDisable(GL_CLIP_PLANE0 + static_cast<GLenum>(p));
+  };
 
   glEnableClientState(GL_VERTEX_ARRAY);
   glEnableClientState(GL_NORMAL_ARRAY);
@@ -230,6 +239,7 @@ const Image& OffscreenRenderer::render(const Camera& camera, std::span<const Dra
     const geometry::TriangleMesh& mesh = *item.mesh;
     const Eigen::Matrix4d model_view = view * item.pose.matrix();
     glLoadMatrixd(model_view.data());
+    if (!clip_planes.empty()) clip(item.clipped);
     glColor3f(item.colour.red, item.colour.green, item.colour.blue);
     glVertexPointer(3, GL_DOUBLE, sizeof(Eigen::Vector3d), mesh.vertices.data());
     glNormalPointer(GL_DOUBLE, sizeof(Eigen::Vector3d), mesh.normals.data());
@@ -239,6 +249,7 @@ const Image& OffscreenRenderer::render(const Camera& camera, std::span<const Dra
   }
   glDisableClientState(GL_NORMAL_ARRAY);
   glDisableClientState(GL_VERTEX_ARRAY);
+  clip(false);
   glFinish();
 
   // Box-filter the supersampled buffer down, flipping rows to top-first.

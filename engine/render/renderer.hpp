@@ -24,6 +24,7 @@ struct DrawItem {
   const geometry::TriangleMesh* mesh = nullptr;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   Colour colour{0.8f, 0.8f, 0.8f};
+  bool clipped = false;  ///< cut by the clip planes given to render(), if any
 };
 
 /// A pinhole (perspective) or orthographic camera in the world frame.
@@ -91,8 +92,11 @@ class OffscreenRenderer {
   OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
 
   /// Renders the items seen by `camera`. The returned image is owned by the
-  /// renderer and overwritten by the next call.
-  const Image& render(const Camera& camera, std::span<const DrawItem> items);
+  /// renderer and overwritten by the next call. `clip_planes` (at most 4,
+  /// world coefficients (a, b, c, d): a point is kept where a·x + b·y + c·z + d ≥ 0)
+  /// cut the items marked `clipped`.
+  const Image& render(const Camera& camera, std::span<const DrawItem> items,
+                      std::span<const Eigen::Vector4d> clip_planes = {});
   const RenderSettings& settings() const { return settings_; }
 
  private:

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "common/constants.hpp"
 #include "common/error.hpp"
 #include "render/text_overlay.hpp"
 
@@ -185,6 +187,39 @@ RunRecording read_run(const std::string& directory) {
     if (!(run.segment_length > 0.0))
       throw InputError({render_path.string(), 0}, "structure segment_length_m: expected a positive length, found " +
                                                       std::to_string(run.segment_length));
+    if (s.contains("flexible")) {
+      const json& f = s["flexible"];
+      const std::string file = f.value("file", "");
+      if (file.empty() || fs::path(file).filename() != fs::path(file))
+        throw InputError({render_path.string(), 0}, "structure flexible file: expected a file name in the run "
+                                                    "directory, found \"" + file + "\"");
+      const std::string drawing_path = (dir / file).string();
+      auto drawing = std::make_shared<StructureDrawing>(read_structure_drawing(drawing_path));
+      if (f.contains("modes") && f["modes"] != drawing->mode_count)
+        throw InputError({drawing_path, 0}, "expected " + f["modes"].dump() + " modes (render.json), found " +
+                                                std::to_string(drawing->mode_count) + ": a file from another run");
+      // The modal coordinates: all of them, or none (drawn at rest).
+      const std::string prefix = f.value("coordinates", "structure.q");
+      std::vector<int> columns;
+      std::string missing;
+      for (int k = 1; k <= drawing->mode_count; ++k) {
+        const int c = run.column(prefix + std::to_string(k));
+        if (c >= 0) columns.push_back(c);
+        else if (missing.empty()) missing = prefix + std::to_string(k);
+      }
+      if (missing.empty()) {
+        run.modal_columns = std::move(columns);
+      } else if (columns.empty()) {
+        run.notes.push_back("the flexible structure is drawn at rest: timeseries.csv has no modal coordinates " +
+                            prefix + "1 ... (record them with <output channels=\"... structure\">)");
+      } else {
+        throw InputError({series_path.string(), 1}, "expected the columns " + prefix + "1 to " + prefix +
+                                                        std::to_string(drawing->mode_count) +
+                                                        " (the structure's modal coordinates), found no \"" +
+                                                        missing + "\"");
+      }
+      run.flexible_structure = std::move(drawing);
+    }
   }
 
   // events.csv: time [s],kind,car,wheelset,wheel,side,value,unit
@@ -256,6 +291,320 @@ std::string format(const char* pattern, double a, double b = 0.0) {
   return buffer;
 }
 
+const Colour kStructure{0.70f, 0.70f, 0.66f};
+
+using Interval = std::pair<double, double>;
+
+/// `mesh` stretched or shrunk along x from its bounds onto [a, b]: a piece of
+/// a mesh extruded along the track (the deck, the rails).
+geometry::TriangleMesh fitted_along_x(const geometry::TriangleMesh& mesh, double a, double b) {
+  geometry::TriangleMesh out = mesh;
+  const Eigen::AlignedBox3d box = mesh.bounds();
+  const double x0 = box.min().x(), length = box.max().x() - x0;
+  for (auto& v : out.vertices) v.x() = length > 0.0 ? a + (v.x() - x0) / length * (b - a) : 0.5 * (a + b);
+  return out;
+}
+
+/// Pieces of [a, b] outside the sorted, disjoint `intervals` (and, in `inside`, within them).
+void split(double a, double b, const std::vector<Interval>& intervals, std::vector<Interval>& outside,
+           std::vector<Interval>& inside) {
+  outside.clear();
+  inside.clear();
+  double x = a;
+  for (const auto& [lo, hi] : intervals) {
+    if (hi <= x || lo >= b) continue;
+    if (lo > x) outside.emplace_back(x, lo);
+    inside.emplace_back(std::max(x, lo), std::min(hi, b));
+    x = std::min(hi, b);
+  }
+  if (x < b) outside.emplace_back(x, b);
+}
+
+/// The flexible structure drawn deformed: surfaces (shells, solid faces) with
+/// normals smoothed where faces meet at less than 45°, members as prisms,
+/// rails as the rail mesh's cross-section swept along their samples, and the
+/// track slab (the rigid deck's slab) swept along them too, following the
+/// mean of the two rails. Updated in place for each frame.
+class DeformedStructure {
+ public:
+  DeformedStructure(const StructureDrawing& drawing, const geometry::TriangleMesh& left_rail,
+                    const geometry::TriangleMesh& right_rail, const geometry::TriangleMesh& slab)
+      : d_(drawing), u_(Eigen::VectorXf::Zero(3 * static_cast<Eigen::Index>(drawing.point_count()))) {
+    build_surfaces();
+    build_members();
+    for (const StructureRailRun& run : d_.rails) sweep(run, run, run.side > 0 ? left_rail : right_rail, rails_);
+    // The slab under both rails where a left and a right run sample the same
+    // stretch, else under the one rail there is.
+    std::vector<bool> paired(d_.rails.size());
+    for (std::size_t i = 0; i < d_.rails.size(); ++i) {
+      if (paired[i]) continue;
+      const StructureRailRun& a = d_.rails[i];
+      std::size_t partner = i;
+      for (std::size_t j = 0; j < d_.rails.size(); ++j)
+        if (j != i && !paired[j] && d_.rails[j].side != a.side && d_.rails[j].count == a.count &&
+            std::abs(d_.positions[d_.rails[j].first].x() - d_.positions[a.first].x()) < 1e-9)
+          partner = j;
+      paired[i] = paired[partner] = true;
+      sweep(a, d_.rails[partner], slab, slabs_);
+    }
+    update(Eigen::VectorXf::Zero(d_.mode_count));
+  }
+
+  /// Displacements u = Φ·q_scaled of every point, then the meshes.
+  void update(const Eigen::VectorXf& q_scaled) {
+    if (d_.mode_count > 0 && q_scaled.size() == d_.mode_count) {
+      const Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> phi(
+          d_.shapes.data(), static_cast<Eigen::Index>(3 * d_.point_count()), d_.mode_count);
+      u_.noalias() = phi * q_scaled;
+    }
+    for (std::size_t v = 0; v < surfaces_.vertices.size(); ++v)
+      surfaces_.vertices[v] = position(surface_points_[v]);
+    geometry::compute_vertex_normals(surfaces_);
+    update_members();
+    for (auto* swept : {&rails_, &slabs_})
+      for (Swept& r : *swept)
+        for (std::size_t v = 0; v < r.mesh.vertices.size(); ++v)
+          r.mesh.vertices[v] = r.rest[v] + 0.5 * (displacement(r.points[v][0]) + displacement(r.points[v][1]));
+  }
+
+  Eigen::Vector3d displacement(std::uint32_t point) const {
+    return u_.segment<3>(3 * static_cast<Eigen::Index>(point)).cast<double>();
+  }
+  Eigen::Vector3d position(std::uint32_t point) const { return d_.positions[point] + displacement(point); }
+
+  void add_items(std::vector<DrawItem>& items) const {
+    items.push_back({&surfaces_, Eigen::Isometry3d::Identity(), kStructure});
+    items.push_back({&members_, Eigen::Isometry3d::Identity(), kStructure});
+    for (const Swept& r : rails_) items.push_back({&r.mesh, Eigen::Isometry3d::Identity(), kRails});
+    for (const Swept& r : slabs_) items.push_back({&r.mesh, Eigen::Isometry3d::Identity(), kDeck});
+  }
+
+  /// Track intervals covered by the rails of one side (+1, −1).
+  std::vector<Interval> carried(int side) const {
+    std::vector<Interval> out;
+    for (const StructureRailRun& r : d_.rails)
+      if (r.side == side) out.emplace_back(d_.positions[r.first].x(), d_.positions[r.first + r.count - 1].x());
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+
+ private:
+  struct Swept {
+    geometry::TriangleMesh mesh;
+    std::vector<Eigen::Vector3d> rest;
+    std::vector<std::array<std::uint32_t, 2>> points;  ///< per vertex: moved by the mean of these two
+  };
+
+  void build_surfaces() {
+    const double smooth = std::cos(45.0 * kPi / 180.0);
+    std::vector<std::vector<int>> vertices_at(d_.point_count());
+    std::vector<Eigen::Vector3d> normal_sum;
+    auto corner = [&](std::uint32_t p, const Eigen::Vector3d& n) {
+      for (int v : vertices_at[p])
+        if (normal_sum[v].normalized().dot(n) >= smooth) {
+          normal_sum[v] += n;
+          return v;
+        }
+      const int v = static_cast<int>(surface_points_.size());
+      surface_points_.push_back(p);
+      normal_sum.push_back(n);
+      vertices_at[p].push_back(v);
+      return v;
+    };
+    auto face = [&](const std::uint32_t* p, int corners) {
+      const auto& x = d_.positions;
+      Eigen::Vector3d n = corners == 4 ? Eigen::Vector3d((x[p[2]] - x[p[0]]).cross(x[p[3]] - x[p[1]]))
+                                       : Eigen::Vector3d((x[p[1]] - x[p[0]]).cross(x[p[2]] - x[p[0]]));
+      if (n.norm() > 0.0) n.normalize();
+      int v[4];
+      for (int i = 0; i < corners; ++i) v[i] = corner(p[i], n);
+      surfaces_.triangles.emplace_back(v[0], v[1], v[2]);
+      if (corners == 4) surfaces_.triangles.emplace_back(v[0], v[2], v[3]);
+    };
+    for (const auto& q : d_.quads) face(q.data(), 4);
+    for (const auto& t : d_.triangles) face(t.data(), 3);
+    surfaces_.vertices.resize(surface_points_.size());
+  }
+
+  // Members: 6 faces of 4 vertices each, flat shaded; corner k of a face is
+  // the prism corner with signs (end, across, up) listed below.
+  static constexpr int kFaceCorners[6][4][3] = {
+      {{-1, -1, -1}, {-1, -1, 1}, {-1, 1, 1}, {-1, 1, -1}},  // at the first node, facing −axis
+      {{1, -1, -1}, {1, 1, -1}, {1, 1, 1}, {1, -1, 1}},      // at the second node, facing +axis
+      {{-1, -1, -1}, {1, -1, -1}, {1, -1, 1}, {-1, -1, 1}},  // facing −across
+      {{-1, 1, -1}, {-1, 1, 1}, {1, 1, 1}, {1, 1, -1}},      // facing +across
+      {{-1, -1, -1}, {-1, 1, -1}, {1, 1, -1}, {1, -1, -1}},  // facing −up
+      {{-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}},      // facing +up
+  };
+
+  void build_members() {
+    members_.vertices.resize(24 * d_.members.size());
+    members_.normals.resize(members_.vertices.size());
+    for (std::size_t e = 0; e < d_.members.size(); ++e)
+      for (int f = 0; f < 6; ++f) {
+        const int v = static_cast<int>(24 * e + 4 * f);
+        members_.triangles.emplace_back(v, v + 1, v + 2);
+        members_.triangles.emplace_back(v, v + 2, v + 3);
+      }
+    // Where a member continues another of the same section nearly straight
+    // (a beam line), both ends share one cross-section, on the mean of the
+    // two axes: the deformed line stays closed instead of opening wedges at
+    // its nodes.
+    std::vector<std::vector<std::pair<std::size_t, int>>> ends(d_.point_count());
+    for (std::size_t e = 0; e < d_.members.size(); ++e)
+      for (int end = 0; end < 2; ++end) ends[d_.members[e][end]].emplace_back(e, end);
+    auto rest_axis = [&](std::size_t e) {
+      return Eigen::Vector3d(d_.positions[d_.members[e][1]] - d_.positions[d_.members[e][0]]).normalized();
+    };
+    partner_.assign(d_.members.size(), {-1, -1});
+    for (const auto& at : ends)
+      for (const auto& [e, end] : at) {
+        int found = -1, count = 0;
+        for (const auto& [other, other_end] : at) {
+          if (other == e) continue;
+          const auto &s = d_.sections[e], &t = d_.sections[other];
+          bool same_section = true;
+          for (int i = 0; i < 6; ++i) same_section &= std::abs(s[i] - t[i]) <= 1e-6f * (1.0f + std::abs(s[i]));
+          if (same_section && std::abs(rest_axis(e).dot(rest_axis(other))) > std::cos(30.0 * kPi / 180.0))
+            found = static_cast<int>(other), ++count;
+        }
+        if (count == 1) partner_[e][end] = found;
+      }
+    axes_.resize(d_.members.size());
+  }
+
+  void update_members() {
+    for (std::size_t e = 0; e < d_.members.size(); ++e) {
+      Eigen::Vector3d axis = position(d_.members[e][1]) - position(d_.members[e][0]);
+      axes_[e] = axis.norm() > 1e-12 ? Eigen::Vector3d(axis.normalized()) : Eigen::Vector3d::UnitX();
+    }
+    for (std::size_t e = 0; e < d_.members.size(); ++e) {
+      const auto& s = d_.sections[e];
+      const Eigen::Vector3d& axis = axes_[e];
+      const Eigen::Vector3d up_rest(s[3], s[4], s[5]);
+      // The cross-section at one end: on the member's own axis, or on the mean
+      // with the member continuing it (oriented along this one).
+      struct Section {
+        Eigen::Vector3d centre, half_across, half_up;
+      };
+      auto section = [&](const Eigen::Vector3d& along, const Eigen::Vector3d& at) {
+        Eigen::Vector3d up = up_rest - up_rest.dot(along) * along;
+        if (up.norm() < 1e-6) up = along.unitOrthogonal();
+        up.normalize();
+        return Section{at + static_cast<double>(s[2]) * up, 0.5 * s[0] * up.cross(along), 0.5 * s[1] * up};
+      };
+      Section sections[2];
+      for (int end = 0; end < 2; ++end) {
+        Eigen::Vector3d along = axis;
+        if (const int p = partner_[e][end]; p >= 0) {
+          const Eigen::Vector3d& other = axes_[static_cast<std::size_t>(p)];
+          const Eigen::Vector3d mean = axis + (axis.dot(other) >= 0.0 ? other : Eigen::Vector3d(-other));
+          if (mean.norm() > 1e-9) along = mean.normalized();
+        }
+        sections[end] = section(along, position(d_.members[e][end]));
+      }
+      const Section middle = section(axis, Eigen::Vector3d::Zero());
+      const Eigen::Vector3d across = middle.half_across.normalized(), up = middle.half_up.normalized();
+      const Eigen::Vector3d normals[6] = {-axis, axis, -across, across, -up, up};
+      for (int f = 0; f < 6; ++f)
+        for (int c = 0; c < 4; ++c) {
+          const int* k = kFaceCorners[f][c];
+          const Section& at = sections[k[0] < 0 ? 0 : 1];
+          const std::size_t v = 24 * e + 4 * static_cast<std::size_t>(f) + static_cast<std::size_t>(c);
+          members_.vertices[v] = at.centre + k[1] * at.half_across + k[2] * at.half_up;
+          members_.normals[v] = normals[f];
+        }
+    }
+  }
+
+  /// A mesh extruded along x (a rail, the slab) swept along the samples of a
+  /// run (moved by the mean of the samples of `run` and `other`, which have as
+  /// many): its start-end vertices become one ring per sample, shared by the
+  /// segments on both sides; its start cap at each ring, its end cap at the last.
+  void sweep(const StructureRailRun& run, const StructureRailRun& other, const geometry::TriangleMesh& rail,
+             std::vector<Swept>& out) {
+    if (rail.empty() || run.count < 2 || other.count != run.count) return;
+    const Eigen::AlignedBox3d box = rail.bounds();
+    const double x0 = box.min().x(), x1 = box.max().x(), tolerance = 1e-6 * std::max(1.0, x1 - x0);
+    // Profile vertices: those at the start; a vertex at the end takes the
+    // profile index of its start twin (same y, z and normal), if any.
+    std::vector<int> profile_of(rail.vertices.size(), -1);
+    std::vector<int> profile;  // mesh vertex per profile index
+    std::vector<bool> at_start(rail.vertices.size()), used(rail.vertices.size());
+    for (const Eigen::Vector3i& t : rail.triangles)
+      for (int k = 0; k < 3; ++k) used[static_cast<std::size_t>(t[k])] = true;
+    for (std::size_t v = 0; v < rail.vertices.size(); ++v) {
+      at_start[v] = std::abs(rail.vertices[v].x() - x0) <= tolerance;
+      if (at_start[v] && used[v]) {
+        profile_of[v] = static_cast<int>(profile.size());
+        profile.push_back(static_cast<int>(v));
+      }
+    }
+    for (std::size_t v = 0; v < rail.vertices.size(); ++v) {
+      if (at_start[v] || !used[v]) continue;
+      for (std::size_t p = 0; p < profile.size() && profile_of[v] < 0; ++p) {
+        const int w = profile[p];
+        if ((rail.vertices[v].tail<2>() - rail.vertices[w].tail<2>()).norm() <= tolerance &&
+            rail.normals[v].dot(rail.normals[w]) > 0.999)
+          profile_of[v] = static_cast<int>(p);
+      }
+      if (profile_of[v] < 0) {
+        profile_of[v] = static_cast<int>(profile.size());
+        profile.push_back(static_cast<int>(v));
+      }
+    }
+    Swept r;
+    const std::size_t rings = run.count, size = profile.size();
+    for (std::size_t j = 0; j < rings; ++j)
+      for (std::size_t p = 0; p < size; ++p) {
+        const Eigen::Vector3d& v = rail.vertices[static_cast<std::size_t>(profile[p])];
+        r.rest.emplace_back(d_.positions[run.first + j].x(), v.y(), v.z());
+        r.mesh.normals.push_back(rail.normals[static_cast<std::size_t>(profile[p])]);
+        r.points.push_back({run.first + static_cast<std::uint32_t>(j), other.first + static_cast<std::uint32_t>(j)});
+      }
+    r.mesh.vertices = r.rest;
+    for (const Eigen::Vector3i& t : rail.triangles) {
+      int starts = 0;
+      for (int k = 0; k < 3; ++k) starts += at_start[static_cast<std::size_t>(t[k])] ? 1 : 0;
+      auto ring_vertex = [&](std::size_t ring, int v) { return static_cast<int>(ring * size) + profile_of[v]; };
+      if (starts == 3) {  // the start cap at every ring: the cross-section view sees the section nearest to it
+        for (std::size_t j = 0; j + 1 < rings; ++j)
+          r.mesh.triangles.emplace_back(ring_vertex(j, t[0]), ring_vertex(j, t[1]), ring_vertex(j, t[2]));
+        continue;
+      }
+      if (starts == 0) {  // the end cap at the last ring
+        r.mesh.triangles.emplace_back(ring_vertex(rings - 1, t[0]), ring_vertex(rings - 1, t[1]),
+                                      ring_vertex(rings - 1, t[2]));
+        continue;
+      }
+      for (std::size_t j = 0; j + 1 < rings; ++j) {
+        int v[3];
+        for (int k = 0; k < 3; ++k) v[k] = ring_vertex(at_start[static_cast<std::size_t>(t[k])] ? j : j + 1, t[k]);
+        r.mesh.triangles.emplace_back(v[0], v[1], v[2]);
+      }
+    }
+    out.push_back(std::move(r));
+  }
+
+  const StructureDrawing& d_;
+  Eigen::VectorXf u_;
+  geometry::TriangleMesh surfaces_, members_;
+  std::vector<std::uint32_t> surface_points_;
+  std::vector<std::array<int, 2>> partner_;  ///< per member end: the member continuing it, or −1
+  std::vector<Eigen::Vector3d> axes_;         ///< per member, this frame
+  std::vector<Swept> rails_, slabs_;
+};
+
+/// A structure mesh drawn once per segment along the track; with a flexible
+/// structure only outside the track intervals it carries (`inside`, if any,
+/// is drawn within them: the walls, which stay with the ground).
+struct TiledMesh {
+  const geometry::TriangleMesh* outside = nullptr;
+  const geometry::TriangleMesh* inside = nullptr;
+  Colour colour;
+  std::vector<Interval> carried;
+};
+
 }  // namespace
 
 struct RunFrameRenderer::Impl {
@@ -264,20 +613,38 @@ struct RunFrameRenderer::Impl {
   OffscreenRenderer renderer;
   std::unique_ptr<TextOverlay> text;
   std::map<std::string, geometry::TriangleMesh> meshes;  // by file name
-  geometry::TriangleMesh deck, wheel_left, wheel_right, axle, censor_marker;
-  std::vector<const geometry::TriangleMesh*> structure;
-  std::vector<Colour> structure_colours;
+  geometry::TriangleMesh deck, deck_walls, slab, wheel_left, wheel_right, axle, censor_marker;
+  std::vector<TiledMesh> structure;
+  std::vector<geometry::TriangleMesh> rails_by_side;  // flexible structure: [left, right] of each rail mesh
+  std::deque<geometry::TriangleMesh> pieces;          // this frame's partial segments (stable addresses)
+  std::unique_ptr<DeformedStructure> flexible;
+  double deformation_scale = 1.0;
+  std::size_t flexible_row = static_cast<std::size_t>(-1);
+  Eigen::VectorXf q;
   int first_car_body = 0;
+  std::pair<double, double> car_extent{0.0, 0.0};  ///< m, the first car body mesh's rear and front ends (x)
   double max_censor_force = 0.0;
   Image image;
 
   Impl(const RunRecording& r, const RenderSettings& settings, CameraPreset p) : run(r), preset(p), renderer(settings) {}
+
+  /// The flexible structure in its pose of a row (kept while the row is the same).
+  void deform(std::size_t row) {
+    if (!flexible || row == flexible_row) return;
+    flexible_row = row;
+    q.setZero(run.flexible_structure->mode_count);
+    for (std::size_t k = 0; k < run.modal_columns.size(); ++k)
+      q[static_cast<Eigen::Index>(k)] = static_cast<float>(deformation_scale * run.rows[row][run.modal_columns[k]]);
+    flexible->update(q);
+  }
 };
 
 RunFrameRenderer::RunFrameRenderer(const RunRecording& run, const std::string& mesh_directory,
-                                   const RenderSettings& settings, CameraPreset camera, bool overlay)
+                                   const RenderSettings& settings, CameraPreset camera, bool overlay,
+                                   double deformation_scale)
     : impl_(std::make_unique<Impl>(run, settings, camera)) {
   Impl& m = *impl_;
+  m.deformation_scale = deformation_scale;
   auto mesh = [&](const std::string& name) -> const geometry::TriangleMesh& {
     auto it = m.meshes.find(name);
     if (it == m.meshes.end()) it = m.meshes.emplace(name, geometry::load_mesh((fs::path(mesh_directory) / name).string())).first;
@@ -289,6 +656,8 @@ RunFrameRenderer::RunFrameRenderer(const RunRecording& run, const std::string& m
       m.first_car_body = static_cast<int>(b);
       break;
     }
+  const Eigen::AlignedBox3d car = mesh(run.bodies[m.first_car_body].mesh).bounds();
+  m.car_extent = {car.min().x(), car.max().x()};
   // The wheelset mesh split into its two wheels and the axle, so that each
   // wheel can show its own state.
   for (const RecordedBody& b : run.bodies)
@@ -305,16 +674,65 @@ RunFrameRenderer::RunFrameRenderer(const RunRecording& run, const std::string& m
                                             }),
                              m.axle.triangles.end());
     }
+
+  // A flexible structure: the rail meshes split by side (each side's rail
+  // runs sweep its half; the rigid segments stop where that side's carried
+  // interval begins); the deck stops where either side's does.
+  std::vector<Interval> carried[2], carried_any;
+  if (run.flexible_structure) {
+    std::size_t rail_meshes = 0;
+    for (const std::string& name : run.structure_meshes) rail_meshes += name.find("rail") != std::string::npos ? 1 : 0;
+    m.rails_by_side.reserve(2 * std::max<std::size_t>(rail_meshes, 1));
+    auto halves = [&](const geometry::TriangleMesh& rails) {
+      m.rails_by_side.push_back(select(rails, [](const Eigen::Vector3d& v) { return v.y() > 0.0; }));
+      m.rails_by_side.push_back(select(rails, [](const Eigen::Vector3d& v) { return v.y() < 0.0; }));
+    };
+    for (const std::string& name : run.structure_meshes)
+      if (name.find("rail") != std::string::npos) halves(mesh(name));
+    if (m.rails_by_side.empty()) halves(mesh("rails.obj"));  // the sweep needs a rail profile
+    // The track slab on the structure: the deck's triangles at or below rail-top level.
+    if (!run.deck_mesh.empty()) m.slab = select(mesh(run.deck_mesh), [](const Eigen::Vector3d& v) { return v.z() <= 1e-6; });
+    m.flexible = std::make_unique<DeformedStructure>(*run.flexible_structure, m.rails_by_side[0], m.rails_by_side[1],
+                                                     m.slab);
+    carried[0] = m.flexible->carried(+1);
+    carried[1] = m.flexible->carried(-1);
+    carried_any = carried[0];
+    carried_any.insert(carried_any.end(), carried[1].begin(), carried[1].end());
+    std::sort(carried_any.begin(), carried_any.end());
+    std::vector<Interval> merged;
+    for (const auto& c : carried_any)
+      if (!merged.empty() && c.first <= merged.back().second) merged.back().second = std::max(merged.back().second, c.second);
+      else merged.push_back(c);
+    carried_any = std::move(merged);
+  }
   if (!run.deck_mesh.empty()) {
     const auto& d = mesh(run.deck_mesh);
     // Without walls, the deck is its triangles at or below rail-top level (the slab).
     m.deck = run.walls ? d : select(d, [](const Eigen::Vector3d& v) { return v.z() <= 1e-6; });
-    m.structure.push_back(&m.deck);
-    m.structure_colours.push_back(kDeck);
+    TiledMesh deck{&m.deck, nullptr, kDeck, carried_any};
+    if (run.walls && m.flexible) {
+      // Over the flexible structure, the walls (contact surfaces, with the ground) without the slab.
+      m.deck_walls = d;
+      m.deck_walls.triangles.erase(
+          std::remove_if(m.deck_walls.triangles.begin(), m.deck_walls.triangles.end(),
+                         [&](const Eigen::Vector3i& t) {
+                           return std::max({d.vertices[t[0]].z(), d.vertices[t[1]].z(), d.vertices[t[2]].z()}) <= 1e-6;
+                         }),
+          m.deck_walls.triangles.end());
+      deck.inside = &m.deck_walls;
+    }
+    m.structure.push_back(deck);
   }
+  std::size_t rail_mesh = 0;
   for (const std::string& name : run.structure_meshes) {
-    m.structure.push_back(&mesh(name));
-    m.structure_colours.push_back(name.find("rail") != std::string::npos ? kRails : kDeck);
+    const bool rails = name.find("rail") != std::string::npos;
+    if (m.flexible && rails) {
+      for (int side = 0; side < 2; ++side)
+        m.structure.push_back({&m.rails_by_side[2 * rail_mesh + side], nullptr, kRails, carried[side]});
+      ++rail_mesh;
+      continue;
+    }
+    m.structure.push_back({&mesh(name), nullptr, rails ? kRails : kDeck, carried_any});
   }
   m.censor_marker = make_cube(0.12);
   for (const auto& cp : run.censor_points)
@@ -327,6 +745,14 @@ RunFrameRenderer::~RunFrameRenderer() = default;
 
 Eigen::Isometry3d RunFrameRenderer::pose_at(std::size_t body_index, double time) const {
   return body_pose(impl_->run, impl_->run.bodies.at(body_index), impl_->run.row_at(time));
+}
+
+Eigen::Vector3d RunFrameRenderer::structure_point_at(std::size_t index, double time) const {
+  Impl& m = *impl_;
+  if (!m.flexible || index >= m.run.flexible_structure->point_count())
+    throw std::out_of_range("structure_point_at: no such point of a flexible structure");
+  m.deform(m.run.row_at(time));
+  return m.flexible->position(static_cast<std::uint32_t>(index));
 }
 
 Camera RunFrameRenderer::camera_at(double time) const {
@@ -353,15 +779,49 @@ const Image& RunFrameRenderer::frame(double time) {
 
   std::vector<DrawItem> items;
   items.reserve(64);
-  // The structure at rest in the ground frame, one copy per segment around the car.
+  // The structure at rest in the ground frame, one copy per segment around the
+  // car; with a flexible structure, the parts of segments off it (the pieces
+  // are fitted copies, made for this frame).
   const double car_x = run.bodies[m.first_car_body].x0 + run.speed * t;
   const double length = run.segment_length;
   const double first = std::floor((car_x - 90.0) / length), last = std::ceil((car_x + 60.0) / length);
+  m.pieces.clear();
+  std::vector<Interval> outside, inside;
   for (double k = first; k <= last; ++k) {
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     X.translation().x() = k * length;
-    for (std::size_t s = 0; s < m.structure.size(); ++s) items.push_back({m.structure[s], X, m.structure_colours[s]});
+    for (const TiledMesh& s : m.structure) {
+      if (s.carried.empty()) {
+        items.push_back({s.outside, X, s.colour});
+        continue;
+      }
+      const Eigen::AlignedBox3d box = s.outside->bounds();
+      const double a = k * length + box.min().x(), b = k * length + box.max().x();
+      split(a, b, s.carried, outside, inside);
+      if (inside.empty()) {
+        items.push_back({s.outside, X, s.colour});
+        continue;
+      }
+      for (const auto& [lo, hi] : outside)
+        if (hi - lo > 1e-6) items.push_back({&m.pieces.emplace_back(fitted_along_x(*s.outside, lo, hi)), Eigen::Isometry3d::Identity(), s.colour});
+      if (s.inside != nullptr)
+        for (const auto& [lo, hi] : inside)
+          if (hi - lo > 1e-6) items.push_back({&m.pieces.emplace_back(fitted_along_x(*s.inside, lo, hi)), Eigen::Isometry3d::Identity(), s.colour});
+    }
   }
+  if (m.flexible) {
+    m.deform(row);
+    m.flexible->add_items(items);
+  }
+  // Along a flexible structure every section differs, and the cross-section
+  // view looks along the track: the scene is cut to the followed car's length
+  // (1 cm more), so that the section seen is the one under it and the other
+  // cars (between the camera and this one) stay out of the way.
+  std::vector<Eigen::Vector4d> clip_planes;
+  const bool cut_to_car = m.flexible && m.preset == CameraPreset::CrossSection;
+  if (cut_to_car)
+    clip_planes = {{1.0, 0.0, 0.0, -(car_x + m.car_extent.first - 0.01)},
+                   {-1.0, 0.0, 0.0, car_x + m.car_extent.second + 0.01}};
   std::vector<Eigen::Isometry3d> poses(run.bodies.size());
   for (std::size_t b = 0; b < run.bodies.size(); ++b) {
     const RecordedBody& body = run.bodies[b];
@@ -390,10 +850,17 @@ const Image& RunFrameRenderer::frame(double time) {
     items.push_back({&m.censor_marker, X, colour});
   }
 
-  m.image = m.renderer.render(camera, items);
+  if (cut_to_car)
+    for (DrawItem& item : items) item.clipped = true;
+  m.image = m.renderer.render(camera, items, clip_planes);
   if (m.text) {
     std::vector<std::string> lines;
     lines.push_back(format("t = %.3f s    V = %.0f km/h", t, run.speed * 3.6));
+    if (m.flexible)
+      lines.push_back(run.modal_columns.empty()
+                          ? std::string("structure at rest (no modal coordinates recorded)")
+                          : format("structure: %.0f modes, displacements x %g", run.flexible_structure->mode_count,
+                                   m.deformation_scale));
     if (run.ground_lateral_acceleration >= 0)
       lines.push_back(format("ground acceleration: lateral %+.2f m/s^2, vertical %+.2f m/s^2",
                              r[run.ground_lateral_acceleration],

@@ -6,7 +6,9 @@
 // Frames are drawn in the ground frame G: the run records body motions
 // relative to the ground (MODEL.md §2), so the structure is drawn at rest and
 // each body at its nominal position (render.json) plus its recorded
-// displacements; forward motion is x = x0 + V·t.
+// displacements; forward motion is x = x0 + V·t. A flexible structure
+// (structure.bin) is drawn deformed, u = rest + scale·Φ q(t), also relative to
+// the ground; the rigid deck and rails only where the track is on rigid ground.
 #include <Eigen/Geometry>
 #include <map>
 #include <memory>
@@ -15,6 +17,7 @@
 
 #include "geometry/triangle_mesh.hpp"
 #include "render/renderer.hpp"
+#include "render/structure_drawing.hpp"
 
 namespace quakerail::render {
 
@@ -65,6 +68,12 @@ struct RunRecording {
   bool walls = false;
   double segment_length = 50.0;  ///< m, along-track length of one structure mesh copy
   int ground_lateral_acceleration = -1, ground_vertical_acceleration = -1;
+  /// The flexible structure (render.json "structure"."flexible"); null for a rigid one.
+  std::shared_ptr<const StructureDrawing> flexible_structure;
+  /// Columns structure.q1 … q<modes>; empty when the run did not record them
+  /// (the structure is then drawn at rest, and `notes` says so).
+  std::vector<int> modal_columns;
+  std::vector<std::string> notes;  ///< for the user: what is drawn differently and why
 
   double start_time() const { return rows.front()[0]; }
   double end_time() const { return rows.back()[0]; }
@@ -85,8 +94,10 @@ CameraPreset parse_camera(const std::string& name);
 /// Draws frames of one run. Meshes are loaded once from `mesh_directory`.
 class RunFrameRenderer {
  public:
+  /// `deformation_scale` multiplies the flexible structure's displacements
+  /// (the bodies are drawn as recorded).
   RunFrameRenderer(const RunRecording& run, const std::string& mesh_directory, const RenderSettings& settings,
-                   CameraPreset camera, bool overlay = true);
+                   CameraPreset camera, bool overlay = true, double deformation_scale = 1.0);
   ~RunFrameRenderer();
   /// The frame at time t (the recorded row at or before t).
   const Image& frame(double time);
@@ -94,6 +105,9 @@ class RunFrameRenderer {
   Camera camera_at(double time) const;
   /// Pose of body `index` (in run.bodies) at time t.
   Eigen::Isometry3d pose_at(std::size_t body_index, double time) const;
+  /// Where point `index` of the flexible structure is drawn at time t:
+  /// rest + scale·Φ_point q(t) (m, ground frame).
+  Eigen::Vector3d structure_point_at(std::size_t index, double time) const;
 
  private:
   struct Impl;

@@ -88,15 +88,53 @@ void render_run_frames(benchmark::State& state, render::CameraPreset preset) {
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
+/// The same on the 300 m viaduct (viaduct-earthquake.xml, first 0.5 s): the
+/// flexible structure drawn deformed each frame — 200 modes at 2356 points
+/// (u = Φ q), 1200 shells, 800 members as prisms, rails and track slab swept
+/// along 303 samples per rail — scale 50.
+void render_viaduct_frames(benchmark::State& state, render::CameraPreset preset) {
+  static const std::string run_directory = [] {
+    const std::string dir = (std::filesystem::temp_directory_path() / "quakerail_render_bench_viaduct").string();
+    const auto scene = scene::read_scene(std::string(QUAKERAIL_SOURCE_DIR) + "/scenes/viaduct-earthquake.xml",
+                                         {scene::parse_override("solver.duration=0.5 s")});
+    const solver::Model model = solver::compile(scene);
+    solver::Simulation simulation(model);
+    const solver::RunResult result = simulation.run([](double) {});
+    output::write_run_directory(dir, simulation, result, {});
+    return dir;
+  }();
+  const render::RunRecording run = render::read_run(run_directory);
+  render::RenderSettings settings;
+  settings.width = 1280;
+  settings.height = 720;
+  settings.supersampling = 2;
+  render::RunFrameRenderer frames(run, kMeshes, settings, preset, true, 50.0);
+  double t = 0.0;
+  for (auto _ : state) {
+    const render::Image& image = frames.frame(t);
+    benchmark::DoNotOptimize(image.rgb.data());
+    t = t + 0.02 > run.end_time() ? 0.0 : t + 0.02;
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
 void BM_RenderRunFrame720p_CrossSection(benchmark::State& s) { render_run_frames(s, render::CameraPreset::CrossSection); }
 void BM_RenderRunFrame720p_Side(benchmark::State& s) { render_run_frames(s, render::CameraPreset::Side); }
 void BM_RenderRunFrame720p_Orbit(benchmark::State& s) { render_run_frames(s, render::CameraPreset::Orbit); }
+void BM_RenderViaductFrame720p_CrossSection(benchmark::State& s) {
+  render_viaduct_frames(s, render::CameraPreset::CrossSection);
+}
+void BM_RenderViaductFrame720p_Side(benchmark::State& s) { render_viaduct_frames(s, render::CameraPreset::Side); }
+void BM_RenderViaductFrame720p_Orbit(benchmark::State& s) { render_viaduct_frames(s, render::CameraPreset::Orbit); }
 
 }  // namespace
 
 BENCHMARK(BM_RenderRunFrame720p_CrossSection)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RenderRunFrame720p_Side)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RenderRunFrame720p_Orbit)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderViaductFrame720p_CrossSection)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderViaductFrame720p_Side)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderViaductFrame720p_Orbit)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RenderCrossSection720p_Supersampling1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RenderCrossSection720p_Supersampling2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RenderOrbit720p_Supersampling1)->Unit(benchmark::kMillisecond)->UseRealTime();
