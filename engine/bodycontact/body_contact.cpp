@@ -57,34 +57,7 @@ void Surface::irregularity(double x, double* value, double* slope) const {
 BodyContactScratch::BodyContactScratch(const BodyContactModel& model)
     : pairs(model.points.size() * model.surfaces.size()),
       points(model.points.size()),
-      reactions(model.surfaces.size(), Eigen::Vector3d::Zero()),
-      moving(model.surfaces.size()) {
-  for (size_t s = 0; s < model.surfaces.size(); ++s) {
-    const Surface& surface = model.surfaces[s];
-    if (!surface.attachment) continue;
-    MovingSurface& m = moving[s];
-    m.deformed = std::make_unique<ContactSurface>(surface.geometry.clone());
-    m.vertices = surface.geometry.vertices();
-    m.slot_displacement = Eigen::VectorXd::Zero(surface.attachment->translations.rows());
-    m.refitted_displacement = m.slot_displacement;
-    // FCL allocates its second vertex buffer on the first update: do it here,
-    // not in the time loop.
-    m.deformed->update_vertices(m.vertices);
-  }
-}
-
-void MovingSurface::refit(const ContactSurface& rest, const StructureAttachment& attachment) {
-  const auto& at_rest = rest.vertices();
-  for (size_t i = 0; i < at_rest.size(); ++i) {
-    Eigen::Vector3d u = Eigen::Vector3d::Zero();
-    for (int k = attachment.offsets[i]; k < attachment.offsets[i + 1]; ++k)
-      u += attachment.weights[k] *
-           refitted_displacement.segment<3>(3 * static_cast<Eigen::Index>(attachment.slots[k]));
-    vertices[i] = at_rest[i] + u;
-  }
-  deformed->update_vertices(vertices);
-  ++refits;
-}
+      reactions(model.surfaces.size(), Eigen::Vector3d::Zero()) {}
 
 void censor_point_motion(const CensorPoint& point, const vehicle::TrainModel& train, double time,
                          const Eigen::VectorXd& x, const Eigen::VectorXd& v, Eigen::Vector3d* at,
@@ -143,16 +116,18 @@ Eigen::Vector3d barycentric(const Eigen::Vector3d& p, const Eigen::Vector3d& a, 
   return {1.0 - w1 - w2, w1, w2};
 }
 
-/// One censor point against a Γ on a flexible structure, at the current modal
-/// coordinates q and rates q̇. The lines L1, L2 and the ends of Γ are material:
-/// whether C lies inside Γ is decided on Γ at rest. So the closest point found
-/// on `lookup` (Γ moved at the step's start, or at rest far from it) gives the
-/// wall's displacement u there; C − u is looked up on Γ at rest (flat faces,
-/// where "the offset is along the normal" is a sound test, as it is not on a
-/// dented, faceted wall); the wall point, normal and velocity at that material
-/// point follow from q and q̇.
-void evaluate_attached_pair(const Surface& surface, const ContactSurface& lookup, bool lookup_at_rest,
-                            const Eigen::Vector3d& at, const Eigen::Vector3d& rate,
+/// One censor point C against a Γ on a flexible structure, at the current
+/// modal coordinates q and rates q̇. The search runs on Γ at rest (the
+/// reference configuration): the material point nearest to C is found on Γ at
+/// rest, moved by the wall's displacement u there, and found again for C − u.
+/// For displacements small against the faces (millimetres to centimetres on
+/// metre-sized faces) this is the nearest point of the moved Γ; whether C is
+/// inside Γ is decided on flat faces, between the material lines L1 and L2;
+/// and a search costs the same for any size of structure, where moving Γ and
+/// refitting its BVH needs all of Γ's nodes each step (measured,
+/// docs/performance.md). The wall point, normal and velocity then follow from
+/// q and q̇ at that material point.
+void evaluate_attached_pair(const Surface& surface, const Eigen::Vector3d& at, const Eigen::Vector3d& rate,
                             const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& q_rate,
                             SurfaceQuery& query, PairResult& out) {
   out = PairResult{};
@@ -166,12 +141,11 @@ void evaluate_attached_pair(const Surface& surface, const ContactSurface& lookup
     return u;
   };
   SurfacePoint sp;
-  lookup.closest_point(at, query, sp);
+  rest_surface.closest_point(at, query, sp);
   if (!sp.found) return;
-  if (!lookup_at_rest) {
-    const Eigen::Vector3i& t = lookup.triangles()[sp.triangle];
-    const auto& moved = lookup.vertices();
-    const Eigen::Vector3d u = displacement_at(t, barycentric(sp.point, moved[t[0]], moved[t[1]], moved[t[2]]), q);
+  {
+    const Eigen::Vector3i& t = rest_surface.triangles()[sp.triangle];
+    const Eigen::Vector3d u = displacement_at(t, barycentric(sp.point, rest[t[0]], rest[t[1]], rest[t[2]]), q);
     rest_surface.closest_point(at - u, query, sp);
     if (!sp.found) return;
   }
@@ -219,32 +193,11 @@ void add_body_contact_forces(const BodyContactModel& model, const vehicle::Train
   const Eigen::Index train_dofs = train.dof_count;
   for (Eigen::Vector3d& r : scratch.reactions) r.setZero();
 
-  // Γ on a flexible structure: once per time step, whether a censor point is
-  // near, and if so whether the moved copy must follow the structure.
-  for (size_t s = 0; s < surfaces; ++s) {
-    const Surface& surface = model.surfaces[s];
-    MovingSurface& m = scratch.moving[s];
-    if (!surface.attachment || time == m.time) continue;
-    const StructureAttachment& attachment = *surface.attachment;
-    if (x.size() != train_dofs + attachment.mode_count())
+  for (const Surface& surface : model.surfaces)
+    if (surface.attachment && x.size() != train_dofs + surface.attachment->mode_count())
       throw std::logic_error("add_body_contact_forces: a contact surface on the structure needs its " +
-                             std::to_string(attachment.mode_count()) + " modal coordinates after the train's DOF");
-    m.time = time;
-    double nearest = 1e300;
-    for (const CensorPoint& point : model.points) {
-      Eigen::Vector3d at, rate;
-      censor_point_motion(point, train, time, x, v, &at, &rate);
-      SurfacePoint sp;
-      surface.geometry.closest_point(at, scratch.query, sp);
-      if (sp.found) nearest = std::min(nearest, sp.distance);
-    }
-    m.near = nearest < kRefitDistance;
-    if (!m.near) continue;
-    m.slot_displacement.noalias() = attachment.translations * x.tail(attachment.mode_count());
-    if ((m.slot_displacement - m.refitted_displacement).cwiseAbs().maxCoeff() <= kRefitTolerance) continue;
-    m.refitted_displacement = m.slot_displacement;
-    m.refit(surface.geometry, attachment);
-  }
+                             std::to_string(surface.attachment->mode_count()) +
+                             " modal coordinates after the train's DOF");
 
   for (size_t p = 0; p < model.points.size(); ++p) {
     const CensorPoint& point = model.points[p];
@@ -260,10 +213,8 @@ void add_body_contact_forces(const BodyContactModel& model, const vehicle::Train
       const Surface& surface = model.surfaces[s];
       PairResult& pair = scratch.pairs[p * surfaces + s];
       if (surface.attachment) {
-        const MovingSurface& m = scratch.moving[s];
         const int modes = surface.attachment->mode_count();
-        evaluate_attached_pair(surface, m.near ? *m.deformed : surface.geometry, !m.near, at, rate,
-                               x.tail(modes), v.tail(modes), scratch.query, pair);
+        evaluate_attached_pair(surface, at, rate, x.tail(modes), v.tail(modes), scratch.query, pair);
       } else {
         evaluate_pair(surface, at, rate, scratch.query, pair);
       }
@@ -281,7 +232,7 @@ void add_body_contact_forces(const BodyContactModel& model, const vehicle::Train
         // The opposite force on the structure at the contact point, through
         // the same interpolation that moves Γ (Qᵀq̇ = −F·u̇_Γ).
         const StructureAttachment& attachment = *surface.attachment;
-        const Eigen::Vector3i& t = surface.geometry.triangles()[pair.triangle];  // the same in the moved copy
+        const Eigen::Vector3i& t = surface.geometry.triangles()[pair.triangle];
         auto modal_force = Q.tail(attachment.mode_count());
         for (int k = 0; k < 3; ++k) attachment.add_vertex_force(t[k], pair.weights[k], -pair.force_on_body, modal_force);
       }

@@ -5,7 +5,6 @@
 // from a table, plus contact damping and friction along Γ. Solver-independent:
 // a function of (t, x, ẋ) adding generalised forces on the car bodies' DOF.
 #include <Eigen/Dense>
-#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -98,43 +97,15 @@ struct PointResult {
   int surface = -1;     ///< surface in contact (largest force), −1 none
 };
 
-/// A Γ on a flexible structure during a run: a copy whose BVH follows the
-/// deforming structure, refitted when Γ has moved by more than
-/// kRefitTolerance since the last refit (and only while a censor point is near).
-struct MovingSurface {
-  std::unique_ptr<ContactSurface> deformed;  ///< Γ at the last refit
-  std::vector<Eigen::Vector3d> vertices;      ///< buffer for the moved vertices
-  Eigen::VectorXd slot_displacement;          ///< node translations now (3 per attachment slot)
-  Eigen::VectorXd refitted_displacement;      ///< the same at the last refit (the state of `deformed`)
-  double time = std::numeric_limits<double>::quiet_NaN();  ///< time of the geometry chosen
-  bool near = false;  ///< a censor point is within kRefitDistance: queries go to `deformed` first
-  long refits = 0;
-  /// Moves `deformed` to the structure's displacement `refitted_displacement` and refits its BVH.
-  void refit(const ContactSurface& rest, const StructureAttachment& attachment);
-};
-
 /// Preallocated buffers (no allocation in the time loop).
 struct BodyContactScratch {
   SurfaceQuery query;
   std::vector<PairResult> pairs;      ///< point-major: pairs[p · surfaces + s]
   std::vector<PointResult> points;
   std::vector<Eigen::Vector3d> reactions;  ///< per surface: force on the structure (N, track frame)
-  std::vector<MovingSurface> moving;        ///< per surface (used for attached ones)
   explicit BodyContactScratch(const BodyContactModel& model);
   BodyContactScratch() = default;
 };
-
-/// A censor point farther than this from a Γ on a flexible structure is
-/// looked up on Γ at rest: the structure moves Γ by millimetres to
-/// centimetres, far less than this, so the same face is found. Nearer, the
-/// moved Γ locates the material point nearest to C, and
-inline constexpr double kRefitDistance = 1.0;  // m
-/// the moved Γ is refitted once it has moved by more than this since its last
-/// refit: it only locates that material point, which is then found again on
-/// Γ at rest, so a BVH this stale shifts the point by about as much along a
-/// flat wall. Refitting the OBBRSS tree every step cost most of a run (measured,
-/// docs/performance.md).
-inline constexpr double kRefitTolerance = 1e-3;  // m
 
 /// Adds the contact forces on the car bodies to Q (generalised, through the
 /// small-angle kinematics u_C = u + θ × r) and fills scratch with δ_C, F_C and

@@ -25,7 +25,7 @@ namespace quakerail::solver {
 namespace {
 
 constexpr char kMagic[8] = {'Q', 'R', 'A', 'I', 'L', 'C', 'K', 'P'};
-constexpr std::uint32_t kVersion = 2;
+constexpr std::uint32_t kVersion = 1;
 constexpr std::uint32_t kByteOrder = 0x01020304;  // read back differently on another byte order
 
 std::uint64_t fnv1a(const char* data, std::size_t size, std::uint64_t h = 1469598103934665603ull) {
@@ -230,12 +230,6 @@ struct CheckpointAccess {
     const auto& records = sim.body_contact_monitor_.records();
     w.size(records.size());
     for (const auto& r : records) w.pod(r);
-    // Where the moved copies of Γ on a flexible structure were last refitted:
-    // the contact search starts from them, so a resumed run must too.
-    const auto& moving = sim.scratch_.body_contact.moving;
-    w.size(moving.size());
-    for (const auto& m : moving)
-      w.doubles(m.refitted_displacement.data(), static_cast<std::size_t>(m.refitted_displacement.size()));
     // The modified-Newton Jacobian is reused across steps: without it a resumed
     // run would iterate differently and stop being bit-identical.
     const NewmarkIntegrator& n = sim.integrator_;
@@ -325,14 +319,6 @@ struct CheckpointAccess {
     std::vector<Record> restored(records);
     for (Record& rec : restored) rec = r.pod<Record>("a censor-point record");
     sim.body_contact_monitor_.restore(std::move(restored));
-    auto& moving = sim.scratch_.body_contact.moving;
-    if (r.size("the contact-surface count", 0) != moving.size()) r.damaged("one entry per contact surface");
-    for (std::size_t i = 0; i < moving.size(); ++i) {
-      bodycontact::MovingSurface& m = moving[i];
-      r.doubles(m.refitted_displacement.data(), static_cast<std::size_t>(m.refitted_displacement.size()),
-                "a contact surface's refit state");
-      if (m.deformed) m.refit(sim.model().body_contact->surfaces[i].geometry, *sim.model().body_contact->surfaces[i].attachment);
-    }
 
     NewmarkIntegrator& n = sim.integrator_;
     const int level = r.pod<std::int32_t>("the Jacobian's subdivision level");

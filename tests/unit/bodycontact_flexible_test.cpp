@@ -166,52 +166,54 @@ TEST(BodyContactFlexible, WallVelocityEntersThePenetrationRate) {
   }
 }
 
-// The moved copy of Γ follows the structure: refitted when a censor point is
-// near and Γ has moved by more than kRefitTolerance since the last refit, at
-// most once per time step; the contact found does not depend on its staleness.
-TEST(BodyContactFlexible, MovedGammaIsRefittedWhenItHasMovedEnough) {
+// The search on Γ at rest (C moved back by the wall's displacement) against
+// the nearest point of Γ actually moved and its BVH refitted: a wall moved by
+// all its modes together by up to 2 cm, the car body pressed into it.
+TEST(BodyContactFlexible, SearchAtRestFindsTheMovedWall) {
   const auto model = walled_viaduct(kFrictionlessWalls);
   const int modes = model.structure->mode_count();
   const bc::Surface& right = model.body_contact->surfaces[1];
-  bc::BodyContactScratch scratch(*model.body_contact);
+  const bc::StructureAttachment& attachment = *right.attachment;
   Eigen::VectorXd x = Eigen::VectorXd::Zero(model.dof_count()), v = x, Q = x;
-  x[car_body_lateral(model)] = -0.08;  // 2 cm into the right wall
-  auto evaluate = [&](double t, double wall_move) {
-    // Mode 0 scaled so that Γ's largest nodal translation is wall_move.
-    const double largest = right.attachment->translations.col(0).cwiseAbs().maxCoeff();
-    x.tail(modes).setZero();
-    x.tail(modes)[0] = wall_move / largest;
-    Q.setZero();
-    bc::add_body_contact_forces(*model.body_contact, model.train, t, x, v, scratch, Q);
-  };
-  evaluate(0.0, 0.0);  // at rest: Γ is where it was built, no refit
-  EXPECT_TRUE(scratch.moving[1].near);
-  EXPECT_EQ(scratch.moving[1].refits, 0);
-  evaluate(1e-4, 0.5 * bc::kRefitTolerance);
-  EXPECT_EQ(scratch.moving[1].refits, 0);
-  evaluate(2e-4, 3.0 * bc::kRefitTolerance);
-  EXPECT_EQ(scratch.moving[1].refits, 1);
-  evaluate(2e-4, 10.0 * bc::kRefitTolerance);  // the same step: no second refit
-  EXPECT_EQ(scratch.moving[1].refits, 1);
-  evaluate(3e-4, 3.5 * bc::kRefitTolerance);
-  EXPECT_EQ(scratch.moving[1].refits, 1);
-  // A stale copy (refitted at 3 mm, now 3.5 mm) finds the same contact as a fresh one.
-  bc::BodyContactScratch fresh(*model.body_contact);
-  Eigen::VectorXd Q2 = Eigen::VectorXd::Zero(model.dof_count());
-  bc::add_body_contact_forces(*model.body_contact, model.train, 3e-4, x, v, fresh, Q2);
-  EXPECT_EQ(fresh.moving[1].refits, 1);
+  // All the modes mixed (sideways, along and up the wall), scaled to move Γ by up to 2 cm.
+  Eigen::VectorXd mix(modes);
+  for (int k = 0; k < modes; ++k) mix[k] = std::sin(1.0 + 2.0 * k) / (1.0 + 0.1 * k);
+  const double largest = (attachment.translations * mix).cwiseAbs().maxCoeff();
+  const Eigen::VectorXd q = mix * (0.02 / largest);
+  x.tail(modes) = q;
+  // Γ moved for real.
+  bc::ContactSurface moved = right.geometry.clone();
+  std::vector<Eigen::Vector3d> vertices = right.geometry.vertices();
+  for (size_t i = 0; i < vertices.size(); ++i) vertices[i] += attachment.vertex_displacement(static_cast<int>(i), q);
+  moved.update_vertices(vertices);
+  bc::SurfaceQuery query;
   const size_t surfaces = model.body_contact->surfaces.size();
+  double worst = 0.0;
   int contacts = 0;
-  for (size_t p = 0; p < model.body_contact->points.size(); ++p) {
-    const bc::PairResult& stale = scratch.pairs[p * surfaces + 1];
-    const bc::PairResult& now = fresh.pairs[p * surfaces + 1];
-    EXPECT_EQ(stale.in_contact, now.in_contact);
-    contacts += now.in_contact;
-    EXPECT_NEAR(stale.delta, now.delta, 1e-9);
-    EXPECT_NEAR(stale.normal_force, now.normal_force, 1e-6 * now.normal_force + 1e-9);
+  for (double lateral : {-0.04, -0.06, -0.08, -0.10}) {
+    x[car_body_lateral(model)] = lateral;
+    bc::BodyContactScratch scratch(*model.body_contact);
+    Q.setZero();
+    bc::add_body_contact_forces(*model.body_contact, model.train, 0.0, x, v, scratch, Q);
+    for (size_t p = 0; p < model.body_contact->points.size(); ++p) {
+      const bc::PairResult& pair = scratch.pairs[p * surfaces + 1];
+      Eigen::Vector3d at, rate;
+      bc::censor_point_motion(model.body_contact->points[p], model.train, 0.0, x, v, &at, &rate);
+      bc::SurfacePoint sp;
+      moved.closest_point(at, query, sp);
+      if (!sp.found || !sp.projects_inside) continue;
+      const double delta = (sp.point - at).dot(sp.normal);
+      if (delta > 0.0) ++contacts;
+      EXPECT_EQ(pair.in_contact, delta > 0.0) << lateral;
+      worst = std::max(worst, std::abs(pair.delta - delta));
+    }
   }
-  EXPECT_EQ(contacts, 2);
-  EXPECT_TRUE(Q.isApprox(Q2, 1e-9));
+  std::printf("[walls] search at rest against the moved Γ: worst |Δδ_C| %.3g m\n", worst);
+  EXPECT_GT(contacts, 2);
+  // The moved faces stay flat (linear interpolation), and δ_C is C's distance
+  // to the moved face's plane: exact whenever the search lands on the face the
+  // moved Γ's nearest point is on; here it always does.
+  EXPECT_LT(worst, 1e-12);
 }
 
 // A wall given as a mesh is bound to the nearest shell faces: a mesh that is
