@@ -10,9 +10,11 @@
 #include <string>
 
 #include "bodycontact/body_contact.hpp"
+#include "allocation_counter.hpp"
 #include "bodycontact/structure_attachment.hpp"
 #include "scene/document.hpp"
 #include "solver/model.hpp"
+#include "solver/simulation.hpp"
 #include "structure/flexible_structure.hpp"
 
 namespace {
@@ -257,6 +259,32 @@ TEST(BodyContactFlexible, MeshBoundToTheShellsActsAsTheShellFaces) {
   // The binding goes through FCL's nearest points (exact to about 1e-9 m on
   // these faces), hence not to round-off.
   EXPECT_LT((Q1 - Q2).norm(), 1e-7 * Q1.norm());
+}
+
+// The time loop with the car body in contact with the deforming walls (the
+// walls 6 cm away, a 1 Hz sine swaying the body into them) allocates nothing.
+TEST(BodyContactFlexible, StepsInContactWithTheWallsDoNotAllocate) {
+  const std::string xml = "<?xml version=\"1.0\"?>\n<scene name=\"walls\">\n  <include file=\"" + kSource +
+                          "/scenes/vehicles/shinkansen.xml\"/>\n" + R"(
+  <train speed="36 km/h" start="20 m"><car/></train>
+  <track/>
+  <structure kind="modal" modes="20" damping="0.02">
+    <viaduct blocks="1" spans-per-block="4" span="10 m" deck-width="3.7 m" column-spacing="2.4 m"
+             slab-elements-across="6" wall-height="3 m" wall-elements-high="3"/>
+    <contact-surface name="left-wall" side="left" lower="0 m" upper="2.4 m"/>
+    <contact-surface name="right-wall" side="right" lower="0 m" upper="2.4 m"/>
+  </structure>
+  <excitation><lateral><sine frequency="1 Hz" amplitude="2 m/s^2" waves="2"/></lateral></excitation>
+  <solver duration="0.6 s"/>
+</scene>
+)";
+  const auto model = quakerail::solver::compile(quakerail::scene::read_scene_text(xml, "walls.xml"));
+  quakerail::solver::Simulation simulation(model);
+  ASSERT_EQ(simulation.run({}, 0.42).status, quakerail::solver::RunStatus::Completed);
+  const long allocations = quakerail::testing::allocations_during([&] { simulation.run({}, 0.5); });
+  EXPECT_EQ(allocations, 0);
+  // The steps measured include the contact with the right wall (from ≈ 0.44 s).
+  EXPECT_GE(simulation.body_contact_monitor().records()[3].contacts, 1);
 }
 
 }  // namespace
