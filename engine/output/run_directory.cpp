@@ -135,8 +135,12 @@ std::string render_json(const solver::Simulation& sim) {
   if (contact)
     for (const auto& p : contact->points)
       censor_points.push_back({{"name", p.name}, {"position_m", {p.arm.x(), p.arm.y(), p.arm.z()}}});
-  json structure = {{"meshes", {"rails.obj"}}, {"deck", "viaduct_deck.obj"},
-                    {"walls", contact != nullptr && !contact->surfaces.empty()}, {"segment_length_m", 50.0}};
+  // Walls only for surfaces fixed to the ground: a Γ on a flexible structure
+  // is its own faces, drawn with it.
+  const bool walls = contact != nullptr && std::any_of(contact->surfaces.begin(), contact->surfaces.end(),
+                                                       [](const auto& surface) { return !surface.attachment; });
+  json structure = {{"meshes", {"rails.obj"}}, {"deck", "viaduct_deck.obj"}, {"walls", walls},
+                    {"segment_length_m", 50.0}};
   if (sim.model().structure)
     structure["flexible"] = {{"file", kStructureDrawingFile}, {"modes", sim.model().structure->mode_count()},
                              {"coordinates", "structure.q"}};

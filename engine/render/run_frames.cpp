@@ -357,9 +357,7 @@ class DeformedStructure {
           d_.shapes.data(), static_cast<Eigen::Index>(3 * d_.point_count()), d_.mode_count);
       u_.noalias() = phi * q_scaled;
     }
-    for (std::size_t v = 0; v < surfaces_.vertices.size(); ++v)
-      surfaces_.vertices[v] = position(surface_points_[v]);
-    geometry::compute_vertex_normals(surfaces_);
+    update_surfaces();
     update_members();
     for (auto* swept : {&rails_, &slabs_})
       for (Swept& r : *swept)
@@ -395,35 +393,92 @@ class DeformedStructure {
     std::vector<std::array<std::uint32_t, 2>> points;  ///< per vertex: moved by the mean of these two
   };
 
+  /// Surfaces: vertices clustered per point where faces meet at less than
+  /// 45° (smooth shading across them, creases kept), as a mid-surface for the
+  /// normals; drawn as the surfaces at ± half the thickness of shells, with a
+  /// side face on every edge of a shell (closed, so that a section cut by the
+  /// cross-section view shows solid), a solid's faces as they are.
   void build_surfaces() {
     const double smooth = std::cos(45.0 * kPi / 180.0);
     std::vector<std::vector<int>> vertices_at(d_.point_count());
     std::vector<Eigen::Vector3d> normal_sum;
-    auto corner = [&](std::uint32_t p, const Eigen::Vector3d& n) {
+    auto corner = [&](std::uint32_t p, const Eigen::Vector3d& n, double thickness) {
       for (int v : vertices_at[p])
         if (normal_sum[v].normalized().dot(n) >= smooth) {
           normal_sum[v] += n;
+          cluster_thickness_[v] = std::max(cluster_thickness_[v], thickness);
           return v;
         }
       const int v = static_cast<int>(surface_points_.size());
       surface_points_.push_back(p);
+      cluster_thickness_.push_back(thickness);
       normal_sum.push_back(n);
       vertices_at[p].push_back(v);
       return v;
     };
-    auto face = [&](const std::uint32_t* p, int corners) {
+    struct Face {
+      int v[4];
+      int corners;
+      bool thick;
+    };
+    std::vector<Face> faces;
+    auto face = [&](const std::uint32_t* p, int corners, double thickness) {
       const auto& x = d_.positions;
       Eigen::Vector3d n = corners == 4 ? Eigen::Vector3d((x[p[2]] - x[p[0]]).cross(x[p[3]] - x[p[1]]))
                                        : Eigen::Vector3d((x[p[1]] - x[p[0]]).cross(x[p[2]] - x[p[0]]));
       if (n.norm() > 0.0) n.normalize();
-      int v[4];
-      for (int i = 0; i < corners; ++i) v[i] = corner(p[i], n);
-      surfaces_.triangles.emplace_back(v[0], v[1], v[2]);
-      if (corners == 4) surfaces_.triangles.emplace_back(v[0], v[2], v[3]);
+      Face f{{0, 0, 0, 0}, corners, thickness > 0.0};
+      for (int i = 0; i < corners; ++i) f.v[i] = corner(p[i], n, thickness);
+      mid_.triangles.emplace_back(f.v[0], f.v[1], f.v[2]);
+      if (corners == 4) mid_.triangles.emplace_back(f.v[0], f.v[2], f.v[3]);
+      faces.push_back(f);
     };
-    for (const auto& q : d_.quads) face(q.data(), 4);
-    for (const auto& t : d_.triangles) face(t.data(), 3);
-    surfaces_.vertices.resize(surface_points_.size());
+    for (std::size_t q = 0; q < d_.quads.size(); ++q)
+      face(d_.quads[q].data(), 4, q < d_.thickness.size() ? d_.thickness[q] : 0.0);
+    for (const auto& t : d_.triangles) face(t.data(), 3, 0.0);
+    const int clusters = static_cast<int>(surface_points_.size());
+    mid_.vertices.resize(static_cast<std::size_t>(clusters));
+    for (const Face& f : faces) {
+      surfaces_.triangles.emplace_back(f.v[0], f.v[1], f.v[2]);
+      if (f.corners == 4) surfaces_.triangles.emplace_back(f.v[0], f.v[2], f.v[3]);
+      if (!f.thick) continue;
+      surfaces_.triangles.emplace_back(clusters + f.v[0], clusters + f.v[1], clusters + f.v[2]);
+      if (f.corners == 4) surfaces_.triangles.emplace_back(clusters + f.v[0], clusters + f.v[2], clusters + f.v[3]);
+      for (int i = 0; i < f.corners; ++i) {
+        const int side = 2 * clusters + 4 * static_cast<int>(side_edges_.size());
+        side_edges_.push_back({f.v[i], f.v[(i + 1) % f.corners]});
+        surfaces_.triangles.emplace_back(side, side + 1, side + 2);
+        surfaces_.triangles.emplace_back(side, side + 2, side + 3);
+      }
+    }
+    surfaces_.vertices.resize(2 * static_cast<std::size_t>(clusters) + 4 * side_edges_.size());
+    surfaces_.normals.resize(surfaces_.vertices.size());
+  }
+
+  void update_surfaces() {
+    const std::size_t clusters = surface_points_.size();
+    for (std::size_t v = 0; v < clusters; ++v) mid_.vertices[v] = position(surface_points_[v]);
+    geometry::compute_vertex_normals(mid_);
+    for (std::size_t v = 0; v < clusters; ++v) {
+      const Eigen::Vector3d half = 0.5 * cluster_thickness_[v] * mid_.normals[v];
+      surfaces_.vertices[v] = mid_.vertices[v] + half;
+      surfaces_.vertices[clusters + v] = mid_.vertices[v] - half;
+      surfaces_.normals[v] = surfaces_.normals[clusters + v] = mid_.normals[v];
+    }
+    for (std::size_t i = 0; i < side_edges_.size(); ++i) {
+      const std::size_t a = static_cast<std::size_t>(side_edges_[i][0]), b = static_cast<std::size_t>(side_edges_[i][1]);
+      const std::size_t s = 2 * clusters + 4 * i;
+      surfaces_.vertices[s] = surfaces_.vertices[a];
+      surfaces_.vertices[s + 1] = surfaces_.vertices[clusters + a];
+      surfaces_.vertices[s + 2] = surfaces_.vertices[clusters + b];
+      surfaces_.vertices[s + 3] = surfaces_.vertices[b];
+      // Flat, and agreeing with the winding (two-sided lighting turns it to the viewer).
+      Eigen::Vector3d n = (surfaces_.vertices[s + 1] - surfaces_.vertices[s]).cross(surfaces_.vertices[s + 2] - surfaces_.vertices[s]);
+      if (n.norm() <= 1e-15)
+        n = (surfaces_.vertices[s + 2] - surfaces_.vertices[s]).cross(surfaces_.vertices[s + 3] - surfaces_.vertices[s]);
+      n = n.norm() > 1e-15 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::UnitZ();
+      for (int k = 0; k < 4; ++k) surfaces_.normals[s + static_cast<std::size_t>(k)] = n;
+    }
   }
 
   // Members: 6 faces of 4 vertices each, flat shaded; corner k of a face is
@@ -588,8 +643,10 @@ class DeformedStructure {
 
   const StructureDrawing& d_;
   Eigen::VectorXf u_;
-  geometry::TriangleMesh surfaces_, members_;
-  std::vector<std::uint32_t> surface_points_;
+  geometry::TriangleMesh mid_, surfaces_, members_;
+  std::vector<std::uint32_t> surface_points_;  ///< per surface vertex cluster: its point
+  std::vector<double> cluster_thickness_;      ///< per cluster: the thickest shell there (m)
+  std::vector<std::array<int, 2>> side_edges_; ///< a side face per shell edge: its two clusters
   std::vector<std::array<int, 2>> partner_;  ///< per member end: the member continuing it, or −1
   std::vector<Eigen::Vector3d> axes_;         ///< per member, this frame
   std::vector<Swept> rails_, slabs_;
@@ -623,6 +680,7 @@ struct RunFrameRenderer::Impl {
   Eigen::VectorXf q;
   int first_car_body = 0;
   std::pair<double, double> car_extent{0.0, 0.0};  ///< m, the first car body mesh's rear and front ends (x)
+  std::vector<bool> followed_car;                   ///< per body: of the car the camera follows
   double max_censor_force = 0.0;
   Image image;
 
@@ -658,6 +716,10 @@ RunFrameRenderer::RunFrameRenderer(const RunRecording& run, const std::string& m
     }
   const Eigen::AlignedBox3d car = mesh(run.bodies[m.first_car_body].mesh).bounds();
   m.car_extent = {car.min().x(), car.max().x()};
+  // The followed car's bodies: those named "carN.…" like its car body.
+  const std::string& followed = run.bodies[m.first_car_body].name;
+  const std::string car_prefix = followed.substr(0, followed.find('.') + 1);
+  for (const RecordedBody& b : run.bodies) m.followed_car.push_back(b.name.rfind(car_prefix, 0) == 0);
   // The wheelset mesh split into its two wheels and the axle, so that each
   // wheel can show its own state.
   for (const RecordedBody& b : run.bodies)
@@ -814,28 +876,34 @@ const Image& RunFrameRenderer::frame(double time) {
     m.flexible->add_items(items);
   }
   // Along a flexible structure every section differs, and the cross-section
-  // view looks along the track: the scene is cut to the followed car's length
-  // (1 cm more), so that the section seen is the one under it and the other
-  // cars (between the camera and this one) stay out of the way.
+  // view looks along the track: the structure and the other cars (between the
+  // camera and this one) are cut to the followed car's length, so that the
+  // section seen is the one under it.
   std::vector<Eigen::Vector4d> clip_planes;
   const bool cut_to_car = m.flexible && m.preset == CameraPreset::CrossSection;
-  if (cut_to_car)
-    clip_planes = {{1.0, 0.0, 0.0, -(car_x + m.car_extent.first - 0.01)},
-                   {-1.0, 0.0, 0.0, car_x + m.car_extent.second + 0.01}};
+  if (cut_to_car) {
+    clip_planes = {{1.0, 0.0, 0.0, -(car_x + m.car_extent.first)}, {-1.0, 0.0, 0.0, car_x + m.car_extent.second}};
+    for (DrawItem& item : items) item.clipped = true;
+  }
+  // A body's items: cut, in that view, unless the body belongs to the followed car.
+  auto add = [&](std::size_t body, DrawItem item) {
+    item.clipped = cut_to_car && !m.followed_car[body];
+    items.push_back(item);
+  };
   std::vector<Eigen::Isometry3d> poses(run.bodies.size());
   for (std::size_t b = 0; b < run.bodies.size(); ++b) {
     const RecordedBody& body = run.bodies[b];
     poses[b] = body_pose(run, body, row);
     if (body.kind == "wheelset") {
-      items.push_back({&m.axle, poses[b], kAxle});
+      add(b, {&m.axle, poses[b], kAxle});
       continue;
     }
-    items.push_back({&m.meshes.at(body.mesh), poses[b], body.kind == "carbody" ? kCarBody : kBogie});
+    add(b, {&m.meshes.at(body.mesh), poses[b], body.kind == "carbody" ? kCarBody : kBogie});
   }
   for (const RecordedWheel& w : run.wheels) {
     const int state = w.state >= 0 ? static_cast<int>(std::lround(r[w.state])) : 0;
     const Colour colour = state >= 3 ? kWheelDerailed : state == 2 ? kWheelLifted : kWheel;
-    items.push_back({w.side > 0 ? &m.wheel_left : &m.wheel_right, poses[w.body], colour});
+    add(static_cast<std::size_t>(w.body), {w.side > 0 ? &m.wheel_left : &m.wheel_right, poses[w.body], colour});
   }
   for (const RecordedCensorPoint& cp : run.censor_points) {
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -847,11 +915,9 @@ const Image& RunFrameRenderer::frame(double time) {
       colour = {0.95f, 0.75f * (1.0f - s), 0.1f};
       X.linear() *= 1.0 + 2.0 * s;  // and larger
     }
-    items.push_back({&m.censor_marker, X, colour});
+    add(static_cast<std::size_t>(cp.body), {&m.censor_marker, X, colour});
   }
 
-  if (cut_to_car)
-    for (DrawItem& item : items) item.clipped = true;
   m.image = m.renderer.render(camera, items, clip_planes);
   if (m.text) {
     std::vector<std::string> lines;

@@ -86,6 +86,7 @@ StructureDrawing drawable_structure(const structure::FlexibleStructure& s, doubl
   for (const auto& e : m.shells) {
     d.quads.push_back({point(e.nodes[0], e.where), point(e.nodes[1], e.where), point(e.nodes[2], e.where),
                        point(e.nodes[3], e.where)});
+    d.thickness.push_back(static_cast<float>(m.shell_section(e.section, e.where).thickness));
     shell_nodes.insert(e.nodes.begin(), e.nodes.end());
   }
   // Solids: the faces that belong to one element only, wound outwards for
@@ -117,8 +118,11 @@ StructureDrawing drawable_structure(const structure::FlexibleStructure& s, doubl
       const Face& f = faces.at(key);
       if (f.count != 1) continue;
       if (f.nodes.size() == 4)
+      {
         d.quads.push_back({point(f.nodes[0], f.where), point(f.nodes[1], f.where), point(f.nodes[2], f.where),
                            point(f.nodes[3], f.where)});
+        d.thickness.push_back(0.0f);
+      }
       else
         d.triangles.push_back({point(f.nodes[0], f.where), point(f.nodes[1], f.where), point(f.nodes[2], f.where)});
     }
@@ -184,7 +188,8 @@ std::string encode_structure_drawing(const StructureDrawing& d) {
                           {"quads", "uint32", {d.quads.size(), 4}, 4},
                           {"triangles", "uint32", {d.triangles.size(), 3}, 4},
                           {"members", "uint32", {d.members.size(), 2}, 4},
-                          {"sections", "float32", {d.sections.size(), 6}, 4}};
+                          {"sections", "float32", {d.sections.size(), 6}, 4},
+                          {"thickness", "float32", {d.thickness.size(), 1}, 4}};
   json list = json::array();
   std::size_t offset = 0;
   for (const Array& a : arrays) {
@@ -219,6 +224,7 @@ std::string encode_structure_drawing(const StructureDrawing& d) {
     for (auto i : e) append(out, i);
   for (const auto& s : d.sections)
     for (float v : s) append(out, v);
+  for (float t : d.thickness) append(out, t);
   return out;
 }
 
@@ -310,6 +316,12 @@ StructureDrawing read_structure_drawing(const std::string& path) {
   d.sections.resize(rows);
   for (std::size_t i = 0; i < rows; ++i)
     for (int c = 0; c < 6; ++c) d.sections[i][c] = take<float>(p + 4 * (6 * i + c));
+  p = array("thickness", 1, 4, &rows);
+  if (rows != d.quads.size())
+    throw InputError(where, "expected a thickness per quadrangle (" + std::to_string(d.quads.size()) + "), found " +
+                                std::to_string(rows));
+  d.thickness.resize(rows);
+  for (std::size_t i = 0; i < rows; ++i) d.thickness[i] = take<float>(p + 4 * i);
   for (const auto& r : d.rails)
     if (r.count < 2 || static_cast<std::size_t>(r.first) + r.count > points || (r.side != 1 && r.side != -1))
       throw InputError(where, "rail run: expected a side of ±1 and at least two samples among the points, found side " +

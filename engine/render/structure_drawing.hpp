@@ -14,6 +14,7 @@
 //   triangles  uint32  [triangles][3]    tetrahedra boundary faces
 //   members    uint32  [members][2]      beams and trusses
 //   sections   float32 [members][6]      drawn width, height, offset along up, up (x, y, z)
+//   thickness  float32 [quads]           shell thickness, m (0: a solid's face)
 // Points of a rail run are consecutive samples along the track.
 #include <Eigen/Core>
 #include <array>
@@ -40,6 +41,7 @@ struct StructureDrawing {
   /// Φ rows, row-major (points·3) × modes: row 3p + d is the translation d of point p.
   std::vector<float> shapes;
   std::vector<std::array<std::uint32_t, 4>> quads;
+  std::vector<float> thickness;  ///< per quad: the shell's thickness (m), 0 for a solid's face
   std::vector<std::array<std::uint32_t, 3>> triangles;
   std::vector<std::array<std::uint32_t, 2>> members;
   /// Per member: width (local y), height (local z), offset of the section centre
