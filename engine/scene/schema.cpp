@@ -625,7 +625,7 @@ std::vector<ElementSpec> build_schema() {
                "Time integration.",
                {choice("method", "modal|bullet", "modal",
                        "Solver: modal (the paper's formulation: Newmark-β with iteration) or bullet (rigid bodies "
-                       "in Bullet with the same force laws; rigid structure only)."),
+                       "in Bullet with the same force laws; a flexible structure's modes advanced beside them)."),
                 choice("bullet-kinematics", "small-angle|large-rotation", "small-angle",
                        "Bullet only: suspension and wheel forces through the modal solver's small-angle rows and "
                        "lever arms (the same model as modal), or on the rotated attachment and contact points "

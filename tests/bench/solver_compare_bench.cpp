@@ -1,6 +1,7 @@
 // Real-time factor of both solvers (modal: Newmark with iteration; bullet:
 // the rigid-body engine) on the paper-excitation scene with one car and with
-// an eight-car train, same machine, same process. Δt = 1e-4 s, one core;
+// an eight-car train, and on the two flexible-structure scenes, same machine,
+// same process. Δt = 1e-4 s, one core;
 // scene read and compiled outside the timed region.
 //
 //   build/tests/quakerail_bench --benchmark_filter=Solver
@@ -58,6 +59,34 @@ void run_solver(benchmark::State& state, const std::string& method, int cars) {
   state.counters["real_time_factor_cpu"] = cpu > 0 ? simulated / cpu : 0.0;
 }
 
+/// A scene file as it is (a flexible structure: the modal analysis is in the
+/// compile, outside the timed region), with the solver and the duration set.
+void run_scene(benchmark::State& state, const std::string& file, const std::string& method) {
+  const double duration = static_cast<double>(state.range(0)) / 10.0;
+  const quakerail::scene::Node scene = quakerail::scene::read_scene(
+      std::string(QUAKERAIL_SOURCE_DIR) + "/scenes/" + file,
+      {{"solver.duration", std::to_string(duration) + " s"}, {"solver.method", method}});
+  const qs::Model model = qs::compile(scene);
+  double simulated = 0.0, wall = 0.0, cpu = 0.0;
+  for (auto _ : state) {
+    qs::Simulation simulation(model);
+    const std::clock_t cpu_start = std::clock();
+    const qs::RunResult result = simulation.run();
+    cpu += static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+    if (result.status != qs::RunStatus::Completed) {
+      state.SkipWithError(result.message.c_str());
+      break;
+    }
+    simulated += result.simulated_time;
+    wall += result.wall_time;
+    benchmark::DoNotOptimize(simulation.state().position.data());
+  }
+  state.counters["simulated_s"] = duration;
+  state.counters["modes"] = model.mode_count();
+  state.counters["real_time_factor"] = wall > 0 ? simulated / wall : 0.0;
+  state.counters["real_time_factor_cpu"] = cpu > 0 ? simulated / cpu : 0.0;
+}
+
 void BM_SolverModal1Car(benchmark::State& s) { run_solver(s, "modal", 1); }
 void BM_SolverBullet1Car(benchmark::State& s) { run_solver(s, "bullet", 1); }
 void BM_SolverModal8Cars(benchmark::State& s) { run_solver(s, "modal", 8); }
@@ -65,8 +94,20 @@ void BM_SolverBullet8Cars(benchmark::State& s) { run_solver(s, "bullet", 8); }
 
 }  // namespace
 
+// Flexible structures: four cars over the 25 m girder (12 modes, the whole
+// 3.6 s crossing), one car on the 300 m viaduct (200 modes) under the paper's
+// excitation (the whole 3.4 s, derailment at 1.51 s included). Argument: tenths of a second.
+void BM_SolverModalBridge(benchmark::State& s) { run_scene(s, "bridge-resonance.xml", "modal"); }
+void BM_SolverBulletBridge(benchmark::State& s) { run_scene(s, "bridge-resonance.xml", "bullet"); }
+void BM_SolverModalViaduct(benchmark::State& s) { run_scene(s, "paper-excitation-viaduct.xml", "modal"); }
+void BM_SolverBulletViaduct(benchmark::State& s) { run_scene(s, "paper-excitation-viaduct.xml", "bullet"); }
+
 // 2 s: the first two waves (flange contact, wheel lift), before any derailment.
 BENCHMARK(BM_SolverModal1Car)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 BENCHMARK(BM_SolverBullet1Car)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 BENCHMARK(BM_SolverModal8Cars)->Arg(1)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 BENCHMARK(BM_SolverBullet8Cars)->Arg(1)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_SolverModalBridge)->Arg(36)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_SolverBulletBridge)->Arg(36)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_SolverModalViaduct)->Arg(34)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_SolverBulletViaduct)->Arg(34)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
