@@ -34,7 +34,9 @@ struct StructureAttachment {
   std::vector<int> slots;        ///< entry → node slot (row block of `translations`)
   std::vector<double> weights;   ///< entry → interpolation weight
   std::vector<int> nodes;        ///< slot → structure node index
-  Eigen::MatrixXd translations;  ///< (3·slots) × modes: rows ux, uy, uz of Φ per slot
+  /// (3·slots) × modes: rows ux, uy, uz of Φ per slot. Row-major, so that one
+  /// node's 3 × modes block is contiguous (the time loop reads a few nodes at a time).
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> translations;
 
   int mode_count() const { return static_cast<int>(translations.cols()); }
   /// u_Γ of Γ vertex v for modal coordinates q (m, track frame).

@@ -72,6 +72,11 @@ void BM_RunViaduct200Modes(benchmark::State& state) { run_scene(state, "paper-ex
 void BM_RunViaduct20Modes(benchmark::State& state) {
   run_scene(state, "paper-excitation-viaduct.xml", {{"structure.modes", "20"}});
 }
+// The paper's example 1 on that viaduct with its wall shells as Γ (3 s: the
+// derailment at 1.5 s and the first blows on the left wall from 2.26 s), and
+// the same run without Γ.
+void BM_RunViaductWalls(benchmark::State& state) { run_scene(state, "paper-example-1-viaduct.xml"); }
+BENCHMARK(BM_RunViaductWalls)->Arg(3)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 BENCHMARK(BM_RunViaduct200Modes)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 BENCHMARK(BM_RunViaduct20Modes)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 BENCHMARK(BM_RunPaperExcitation)->Arg(2)->Arg(5)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
