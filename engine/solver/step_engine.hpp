@@ -17,8 +17,10 @@ class StepEngine {
   /// Takes the state at its time (positions and velocities as set), fills
   /// state.acceleration and the force results in scratch (for events and the first sample).
   virtual void start(State& state, Scratch& scratch) = 0;
-  /// Advances the state by the model's time step; scratch then holds the
-  /// force results at the new state. Commits the force laws' history.
+  /// Advances the state by the model's time step (the train's DOF and, with a
+  /// flexible structure, its modal coordinates); scratch then holds the force
+  /// results at the new state. Commits the force laws' and the structure's
+  /// springs' history.
   virtual StepReport step(State& state, Scratch& scratch) = 0;
 };
 
