@@ -244,8 +244,9 @@ const Image& OffscreenRenderer::render(const Camera& camera, std::span<const Dra
     glVertexPointer(3, GL_DOUBLE, sizeof(Eigen::Vector3d), mesh.vertices.data());
     glNormalPointer(GL_DOUBLE, sizeof(Eigen::Vector3d), mesh.normals.data());
     // Vector3i holds non-negative ints: the same bytes as GL_UNSIGNED_INT.
-    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(3 * mesh.triangles.size()), GL_UNSIGNED_INT,
-                   mesh.triangles.data());
+    const std::span<const Eigen::Vector3i> triangles = item.triangles ? *item.triangles : std::span(mesh.triangles);
+    if (triangles.empty()) continue;
+    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(3 * triangles.size()), GL_UNSIGNED_INT, triangles.data());
   }
   glDisableClientState(GL_NORMAL_ARRAY);
   glDisableClientState(GL_VERTEX_ARRAY);

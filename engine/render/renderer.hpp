@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -25,6 +26,9 @@ struct DrawItem {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   Colour colour{0.8f, 0.8f, 0.8f};
   bool clipped = false;  ///< cut by the clip planes given to render(), if any
+  /// When set, only these triangles (of the mesh's vertices) are drawn: a part
+  /// of a large mesh, e.g. what lies in view along the track.
+  std::optional<std::span<const Eigen::Vector3i>> triangles;
 };
 
 /// A pinhole (perspective) or orthographic camera in the world frame.

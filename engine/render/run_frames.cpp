@@ -347,7 +347,11 @@ class DeformedStructure {
       paired[i] = paired[partner] = true;
       sweep(a, d_.rails[partner], slab, slabs_);
     }
-    update(Eigen::VectorXf::Zero(d_.mode_count));
+    update(Eigen::VectorXf::Zero(d_.mode_count));  // the rest geometry, to sort along the track
+    surfaces_culling_ = sort_along_track(surfaces_, surfaces_.vertices);
+    members_culling_ = sort_along_track(members_, members_.vertices);
+    for (auto* swept : {&rails_, &slabs_})
+      for (Swept& r : *swept) r.culling = sort_along_track(r.mesh, r.rest);
   }
 
   /// Displacements u = Φ·q_scaled of every point, then the meshes.
@@ -370,11 +374,21 @@ class DeformedStructure {
   }
   Eigen::Vector3d position(std::uint32_t point) const { return d_.positions[point] + displacement(point); }
 
-  void add_items(std::vector<DrawItem>& items) const {
-    items.push_back({&surfaces_, Eigen::Isometry3d::Identity(), kStructure});
-    items.push_back({&members_, Eigen::Isometry3d::Identity(), kStructure});
-    for (const Swept& r : rails_) items.push_back({&r.mesh, Eigen::Isometry3d::Identity(), kRails});
-    for (const Swept& r : slabs_) items.push_back({&r.mesh, Eigen::Isometry3d::Identity(), kDeck});
+  /// The items to draw for track positions from `lo` to `hi` (m): the
+  /// triangles whose rest centroids lie there (they are sorted along x).
+  void add_items(std::vector<DrawItem>& items, double lo, double hi) const {
+    auto add = [&](const geometry::TriangleMesh& mesh, const Culling& c, const Colour& colour) {
+      const auto first = std::lower_bound(c.x.begin(), c.x.end(), lo - c.margin);
+      const auto last = std::upper_bound(c.x.begin(), c.x.end(), hi + c.margin);
+      DrawItem item{&mesh, Eigen::Isometry3d::Identity(), colour};
+      item.triangles = std::span(mesh.triangles).subspan(static_cast<std::size_t>(first - c.x.begin()),
+                                                         static_cast<std::size_t>(last - first));
+      items.push_back(item);
+    };
+    add(surfaces_, surfaces_culling_, kStructure);
+    add(members_, members_culling_, kStructure);
+    for (const Swept& r : rails_) add(r.mesh, r.culling, kRails);
+    for (const Swept& r : slabs_) add(r.mesh, r.culling, kDeck);
   }
 
   /// Track intervals covered by the rails of one side (+1, −1).
@@ -387,7 +401,32 @@ class DeformedStructure {
   }
 
  private:
+  /// A mesh's triangles sorted by the x of their rest centroids (x), and the
+  /// largest distance along x from a centroid to its triangle's corners
+  /// (plus room for the displacements).
+  struct Culling {
+    std::vector<double> x;
+    double margin = 0.0;
+  };
+  static Culling sort_along_track(geometry::TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& rest) {
+    Culling c;
+    std::vector<std::pair<double, Eigen::Vector3i>> keyed;
+    for (const Eigen::Vector3i& t : mesh.triangles) {
+      const double x = (rest[t[0]].x() + rest[t[1]].x() + rest[t[2]].x()) / 3.0;
+      for (int k = 0; k < 3; ++k) c.margin = std::max(c.margin, std::abs(rest[t[k]].x() - x));
+      keyed.emplace_back(x, t);
+    }
+    std::stable_sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (std::size_t i = 0; i < keyed.size(); ++i) {
+      c.x.push_back(keyed[i].first);
+      mesh.triangles[i] = keyed[i].second;
+    }
+    c.margin += 5.0;
+    return c;
+  }
+
   struct Swept {
+    Culling culling;
     geometry::TriangleMesh mesh;
     std::vector<Eigen::Vector3d> rest;
     std::vector<std::array<std::uint32_t, 2>> points;  ///< per vertex: moved by the mean of these two
@@ -644,6 +683,7 @@ class DeformedStructure {
   const StructureDrawing& d_;
   Eigen::VectorXf u_;
   geometry::TriangleMesh mid_, surfaces_, members_;
+  Culling surfaces_culling_, members_culling_;
   std::vector<std::uint32_t> surface_points_;  ///< per surface vertex cluster: its point
   std::vector<double> cluster_thickness_;      ///< per cluster: the thickest shell there (m)
   std::vector<std::array<int, 2>> side_edges_; ///< a side face per shell edge: its two clusters
@@ -873,7 +913,16 @@ const Image& RunFrameRenderer::frame(double time) {
   }
   if (m.flexible) {
     m.deform(row);
-    m.flexible->add_items(items);
+    // What the view can show: the followed car's length in the cross-section
+    // view (cut to it below), the rigid segments' reach from the side; the
+    // orbit looks along the structure to the horizon.
+    const double lo = m.preset == CameraPreset::CrossSection ? car_x + m.car_extent.first
+                      : m.preset == CameraPreset::Side       ? car_x - 90.0
+                                                             : -1e300;
+    const double hi = m.preset == CameraPreset::CrossSection ? car_x + m.car_extent.second
+                      : m.preset == CameraPreset::Side       ? car_x + 60.0
+                                                             : 1e300;
+    m.flexible->add_items(items, lo, hi);
   }
   // Along a flexible structure every section differs, and the cross-section
   // view looks along the track: the structure and the other cars (between the
