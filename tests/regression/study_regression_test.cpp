@@ -85,7 +85,13 @@ std::string mpirun(int ranks) {
   // OpenMPI refuses to start as root unless told; containers and CI often run as root.
   setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
   setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
-  return "mpirun -n " + std::to_string(ranks) + " --oversubscribe ";
+  // OpenMPI keeps its start-up allocations until exit and unloads its plugins
+  // first, so LeakSanitizer (the asan preset) reports them from frames no
+  // suppression can name. The ranks keep AddressSanitizer and UBSan but skip
+  // the leak check at exit; without sanitizers the variable does nothing.
+  const char* asan = std::getenv("ASAN_OPTIONS");
+  const std::string options = std::string(asan && *asan ? std::string(asan) + ":" : "") + "detect_leaks=0";
+  return "mpirun -n " + std::to_string(ranks) + " --oversubscribe -x ASAN_OPTIONS=" + options + " ";
 }
 
 }  // namespace
