@@ -28,6 +28,69 @@ WheelRailContact::WheelRailContact(ContactGeometryTable table, WheelRailParamete
 const ContactGeometryTable& WheelRailContact::table() const { return table_; }
 const WheelRailParameters& WheelRailContact::parameters() const { return parameters_; }
 
+namespace {
+
+/// One contact zone's normal law before the fastening: the approach δ of a
+/// rigidly supported rail, and H(δ) = (δ/G)^(3/2) + damping.
+struct ZoneLaw {
+  bool active = false;
+  double approach = 0.0;  ///< δ with the rail rigidly supported (m)
+  double hertz = 1.0;     ///< G (m/N^(2/3))
+  double damping = 0.0;   ///< the damper's force on the approach rate (N)
+  /// H for a Hertz approach δ, and dH/dδ.
+  void force(double delta, double* h, double* slope) const {
+    if (delta <= 0.0) {
+      *h = std::max(0.0, damping);
+      *slope = 0.0;
+      return;
+    }
+    const double relative = delta / hertz;
+    const double elastic = relative * std::sqrt(relative);
+    *h = std::max(0.0, elastic + damping);
+    *slope = elastic + damping > 0.0 ? 1.5 * std::sqrt(relative) / hertz : 0.0;
+  }
+};
+
+/// The normal forces H_i of the active zones when the rail head yields on its
+/// fastening: the force on the rail along e_i = (sin γ'_i, −cos γ'_i) (η, z)
+/// moves it by C·Σ H_j e_j and the zone's approach by e_i·C·Σ H_j e_j, so
+/// H_i = H(δ_i − Σ_j A_ij H_j) with A_ij = e_iᵀ C e_j. Newton from the rigid
+/// support's forces (an upper bound: A is positive semi-definite). Returns the
+/// iterations.
+int solve_series(const ZoneLaw (&zones)[kContactZones], const double (&a)[kContactZones][kContactZones],
+                 double (&h)[kContactZones]) {
+  double slope[kContactZones] = {0, 0};
+  for (int i = 0; i < kContactZones; ++i) {
+    h[i] = 0.0;
+    if (zones[i].active) zones[i].force(zones[i].approach, &h[i], &slope[i]);
+  }
+  int iteration = 0;
+  for (; iteration < 50; ++iteration) {
+    double residual[kContactZones] = {0, 0}, jacobian[kContactZones][kContactZones] = {{1, 0}, {0, 1}};
+    for (int i = 0; i < kContactZones; ++i) {
+      if (!zones[i].active) continue;
+      double delta = zones[i].approach, f = 0.0;
+      for (int j = 0; j < kContactZones; ++j) delta -= a[i][j] * h[j];
+      zones[i].force(delta, &f, &slope[i]);
+      residual[i] = h[i] - f;
+      for (int j = 0; j < kContactZones; ++j)
+        if (zones[j].active) jacobian[i][j] += slope[i] * a[i][j];
+    }
+    // 2 × 2 (an inactive zone's row is the identity with a zero residual).
+    const double det = jacobian[0][0] * jacobian[1][1] - jacobian[0][1] * jacobian[1][0];
+    const double step0 = -(jacobian[1][1] * residual[0] - jacobian[0][1] * residual[1]) / det;
+    const double step1 = -(jacobian[0][0] * residual[1] - jacobian[1][0] * residual[0]) / det;
+    const double before0 = h[0], before1 = h[1];
+    h[0] = std::max(0.0, h[0] + step0);
+    h[1] = std::max(0.0, h[1] + step1);
+    const double change = std::abs(h[0] - before0) + std::abs(h[1] - before1);
+    if (change <= 1e-12 * (1.0 + h[0] + h[1])) return iteration + 1;
+  }
+  return iteration;
+}
+
+}  // namespace
+
 void WheelRailContact::evaluate(const WheelRailKinematics& k, WheelRailForces& out) const {
   out = WheelRailForces{};
   ContactGeometry geometry;
@@ -37,29 +100,66 @@ void WheelRailContact::evaluate(const WheelRailKinematics& k, WheelRailForces& o
   const double r0 = table_.gauge().nominal_rolling_radius;
   const double shear_modulus = parameters_.young_modulus / (2 * (1 + parameters_.poisson_ratio));
   const double speed = std::max(std::abs(k.speed), 1e-3);  // creepages undefined at standstill
-  double mx = 0, mz_mirrored = 0;
+
+  // The normal law of each zone with the rail rigidly supported.
+  ZoneLaw zones[kContactZones];
+  double normal_force[kContactZones] = {0, 0};
   for (int zone = 0; zone < kContactZones; ++zone) {
     const ContactZoneGeometry& g = geometry[zone];
     if (!g.exists) continue;
     const double eta_c = g.lateral_position;
     // δ_Z (paper eq. 3): the wheel surface at the contact point rises by roll·η_c.
     const double vertical_approach = g.rise - k.d_z - k.roll * eta_c;
-    const double angle = g.contact_angle + k.roll;
-    const double ca = std::cos(angle), sa = std::sin(angle);
+    const double ca = std::cos(g.contact_angle + k.roll);
     if (zone == kTreadZone) out.vertical_approach = vertical_approach;
     // A wheel above the rail is clear whatever the angle: near a vertical flange
     // face cos γ' can change sign, and the product would fake a penetration.
     if (vertical_approach <= 0 || ca <= 0) continue;
-    const double approach = vertical_approach * ca;
-    const double relative = approach / g.hertz_constant;
-    double normal = relative * std::sqrt(relative);  // (δ/G)^(3/2)
+    ZoneLaw& z = zones[zone];
+    z.active = true;
+    z.approach = vertical_approach * ca;
+    z.hertz = g.hertz_constant;
     if (parameters_.normal_damping > 0) {
       const double approach_rate =
           (table_.rise_slope(zone, k.d_y) * k.d_y_rate - k.d_z_rate - k.roll_rate * eta_c) * ca;
-      normal = std::max(0.0, normal + parameters_.normal_damping * approach_rate);
+      z.damping = parameters_.normal_damping * approach_rate;
     }
+    double slope;
+    z.force(z.approach, &normal_force[zone], &slope);
+    out.normal_approach[zone] = z.approach;
+  }
+  // The rail's fastening in series: both zones load the same rail head.
+  const double cy = parameters_.rail_lateral_compliance, cz = parameters_.rail_vertical_compliance;
+  if ((cy > 0 || cz > 0) && (zones[kTreadZone].active || zones[kFlangeZone].active)) {
+    double e[kContactZones][2], a[kContactZones][kContactZones];
+    for (int i = 0; i < kContactZones; ++i) {
+      const double angle = geometry[i].contact_angle + k.roll;
+      e[i][0] = std::sin(angle);
+      e[i][1] = -std::cos(angle);
+    }
+    for (int i = 0; i < kContactZones; ++i)
+      for (int j = 0; j < kContactZones; ++j) a[i][j] = e[i][0] * cy * e[j][0] + e[i][1] * cz * e[j][1];
+    out.fastener_iterations = solve_series(zones, a, normal_force);
+    double d_eta = 0.0, d_z = 0.0;
+    for (int i = 0; i < kContactZones; ++i) {
+      d_eta += cy * normal_force[i] * e[i][0];
+      d_z += cz * normal_force[i] * e[i][1];
+    }
+    out.rail_deflection_lateral = d_eta;
+    out.rail_deflection_vertical = d_z;
+    for (int i = 0; i < kContactZones; ++i)
+      if (zones[i].active) out.normal_approach[i] -= a[i][0] * normal_force[0] + a[i][1] * normal_force[1];
+  }
+
+  double mx = 0, mz_mirrored = 0;
+  for (int zone = 0; zone < kContactZones; ++zone) {
+    if (!zones[zone].active) continue;
+    const ContactZoneGeometry& g = geometry[zone];
+    const double eta_c = g.lateral_position;
+    const double angle = g.contact_angle + k.roll;
+    const double ca = std::cos(angle), sa = std::sin(angle);
+    const double normal = normal_force[zone];
     out.normal_force[zone] = normal;
-    out.normal_approach[zone] = approach;
     if (normal <= 0) continue;
     out.in_contact = true;
     if (zone == kFlangeZone) out.flange_contact = true;

@@ -32,6 +32,11 @@ struct WheelRailParameters {
   double poisson_ratio = 0.3;       ///< ν
   double friction = 0.3;            ///< μ for creep saturation (Shen–Hedrick–Elkins)
   double normal_damping = 0.0;      ///< viscous damping on the normal approach (N·s/m)
+  /// The rail's support under one wheel, in series with the contact (MODEL.md
+  /// §3, §7): the rail head is a massless point on the fastening's lateral and
+  /// vertical springs (m/N; 0 = rigidly supported, the default).
+  double rail_lateral_compliance = 0.0;
+  double rail_vertical_compliance = 0.0;
 };
 
 /// Where the wheel and rail sit: the data that turn two profiles into the
@@ -116,6 +121,11 @@ struct WheelRailForces {
   double vertical_approach = 0.0;  ///< δ_Z of the tread zone (m, paper eq. 3)
   double rail_lateral_force = 0.0;  ///< Q: lateral force of the wheel on the rail, field-positive (N)
   double rail_vertical_force = 0.0; ///< P: vertical force of the wheel on the rail, down positive (N)
+  /// The rail head's deflection on its fastening under the normal forces (m):
+  /// lateral field-positive, vertical up positive; 0 on a rigid support.
+  double rail_deflection_lateral = 0.0;
+  double rail_deflection_vertical = 0.0;
+  int fastener_iterations = 0;      ///< Newton iterations of the series solve (0: rigid support)
   bool flange_contact = false;
   bool in_contact = false;
 };

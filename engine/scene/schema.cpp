@@ -287,8 +287,18 @@ std::vector<ElementSpec> build_schema() {
                 quantity("rail-inclination", dim::none, "0.025", "Rail cant (1:40 = 0.025).", 0.0, 0.1)},
                {{"rail", 0, 1},
                 {"wheel-rail", 0, 1},
+                {"fastener", 0, 1},
                 {"track-structure", 0, 1},
                 {"irregularity", 0, -1}}});
+  s.push_back({"fastener",
+               "The rail's support under one wheel, in series with the wheel–rail contact (MODEL.md §3, §7): "
+               "the rail head is a massless point on the fastening's springs — the pads, clips and the rail's "
+               "own bending over the fasteners that share one wheel load. Both contact zones load it, so the "
+               "flange force meets the rail's lateral restraint in series. Without <fastener> the rail is "
+               "rigidly supported (on the ground, or on the structure's rail line).",
+               {positive("lateral-stiffness", dim::stiffness, "", "Lateral stiffness per wheel."),
+                positive("vertical-stiffness", dim::stiffness, "", "Vertical stiffness per wheel.")},
+               {}});
   s.push_back({"rail",
                "Rail profile.",
                {choice("profile", "jis60", "jis60", "Built-in profile: jis60; ignored when 'file' is given."),

@@ -88,7 +88,8 @@ std::shared_ptr<const contact::WheelRailContact> shared_wheel_rail_contact(const
                                                                            const contact::TrackGauge& g,
                                                                            const contact::WheelRailParameters& p) {
   std::vector<double> key{g.gauge, g.gauge_depth, g.rail_inclination, g.back_to_back, g.nominal_rolling_radius,
-                          p.young_modulus, p.poisson_ratio, p.friction, p.normal_damping, wheel.taping_line(),
+                          p.young_modulus, p.poisson_ratio, p.friction, p.normal_damping,
+                          p.rail_lateral_compliance, p.rail_vertical_compliance, wheel.taping_line(),
                           static_cast<double>(wheel.eta().size()), static_cast<double>(rail.eta().size())};
   for (const contact::Profile* profile : {&wheel, &rail}) {
     key.insert(key.end(), profile->eta().begin(), profile->eta().end());
@@ -152,6 +153,10 @@ Model compile(const scene::Node& scene) {
   parameters.poisson_ratio = wr.number("poisson-ratio");
   parameters.friction = wr.number("friction");
   parameters.normal_damping = wr.number("normal-damping");
+  if (const scene::Node* f = track.child("fastener")) {
+    parameters.rail_lateral_compliance = 1.0 / f->number("lateral-stiffness");
+    parameters.rail_vertical_compliance = 1.0 / f->number("vertical-stiffness");
+  }
 
   const contact::Profile wheel_shape = wheel_profile(wheel);
   const contact::Profile rail_shape = rail_profile(track.child("rail"));

@@ -37,6 +37,11 @@ struct TrackModel {
   std::vector<Irregularity> lateral, vertical;
   /// ε(x) and dε/dx of one direction's irregularities at track position x.
   static void irregularity(const std::vector<Irregularity>& list, double x, double* value, double* slope);
+  /// The rails sit on fastener springs in series with the contact (<track><fastener>).
+  bool has_fastener() const {
+    return wheel_rail && (wheel_rail->parameters().rail_lateral_compliance > 0 ||
+                          wheel_rail->parameters().rail_vertical_compliance > 0);
+  }
 };
 
 struct SolverSettings {

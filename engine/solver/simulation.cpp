@@ -204,6 +204,11 @@ std::vector<output::Channel> Simulation::make_channels() const {
       c.push_back({w.name + ".unloading-ratio", "1"});
       c.push_back({w.name + ".state", "code"});
     }
+  if (model_.output.wheels && model_.track.has_fastener())
+    for (const auto& w : train.wheels) {
+      c.push_back({w.name + ".fastener-y", "m"});
+      c.push_back({w.name + ".fastener-z", "m"});
+    }
   if (model_.output.solver) c.push_back({"solver.iterations", "1"});
   if (model_.structure && model_.output.structure) {
     const auto& st = *model_.structure;
@@ -262,6 +267,13 @@ void Simulation::record() {
       // 0 on rail, 1 flange contact, 2 lifted, 3 derailed (field), 4 derailed (gauge)
       row[i++] = ws.mode == WheelMode::DerailedField ? 3 : ws.mode == WheelMode::DerailedGauge ? 4
                  : ws.lifted ? 2 : ws.flange_contact ? 1 : 0;
+    }
+  if (model_.output.wheels && model_.track.has_fastener())
+    for (size_t w = 0; w < scratch_.wheels.size(); ++w) {
+      // The rail head on its fastening under this wheel (field-positive in the law).
+      const contact::WheelRailForces& f = scratch_.wheels[w].forces;
+      row[i++] = model_.train.wheels[w].side * f.rail_deflection_lateral;
+      row[i++] = f.rail_deflection_vertical;
     }
   if (model_.output.solver) row[i++] = last_iterations_;
   if (model_.structure && model_.output.structure) {

@@ -162,6 +162,98 @@ TEST(ContactValidation, StaticVerticalApproachCarriesLoad) {
   EXPECT_LT(-k.d_z, 0.12e-3);
 }
 
+// The rail on its fastening, in series with the contact (MODEL.md §3, §7).
+// Source: springs in series. At the static wheel load on the tread, the total
+// vertical approach is the Hertz approach plus the rail's deflection on its
+// vertical spring (and the small lateral part through the contact angle): the
+// law must return the load for δ_Z = δ_Hertz(P) + e·C·e·H/cos γ, and the rail
+// deflection P/k_z; the incremental stiffness dP/dδ_Z is the series value
+// 1/(1/k_Hertz + 1/k_z) to the contact angle's share. Tolerances 1e-6 (the
+// series solve converges to 1e-12) and 0.5 % (finite differences, γ ≈ 2°).
+TEST(ContactValidation, FastenerInSeriesWithTheTread) {
+  WheelRailParameters rigid, soft;
+  const double k_y = 50e6, k_z = 140e6;
+  soft.rail_lateral_compliance = 1 / k_y;
+  soft.rail_vertical_compliance = 1 / k_z;
+  const auto table = ContactGeometryTable::build(make_shinkansen_arc_wheel(), make_jis60_rail(), TrackGauge{}, rigid);
+  WheelRailContact on_rigid(table, rigid), on_soft(table, soft);
+  const double load = 60e3;
+  ContactGeometry g;
+  table.lookup(0.0, g);
+  const double gamma = g[kTreadZone].contact_angle, H = load / std::cos(gamma);
+  const double series = (std::sin(gamma) * std::sin(gamma) / k_y + std::cos(gamma) * std::cos(gamma) / k_z) * H;
+  WheelRailKinematics k;
+  k.d_z = -(on_rigid.static_vertical_approach(load) + series / std::cos(gamma));
+  WheelRailForces f;
+  on_soft.evaluate(k, f);
+  std::printf("fastener: gamma %.3f deg, rail deflection %.4f mm (P/k_z %.4f mm), %d Newton iterations\n",
+              gamma * 180 / M_PI, -1e3 * f.rail_deflection_vertical, 1e3 * load / k_z, f.fastener_iterations);
+  EXPECT_NEAR(f.vertical, load, 1e-6 * load);
+  EXPECT_NEAR(-f.rail_deflection_vertical, load / k_z, 1e-6 * load / k_z);
+  EXPECT_NEAR(f.rail_deflection_lateral, std::sin(gamma) * H / k_y, 1e-6 * load / k_y);
+  EXPECT_GT(f.fastener_iterations, 0);
+  EXPECT_LT(f.fastener_iterations, 20);
+  // Incremental stiffness at the static load.
+  auto vertical_at = [&](const WheelRailContact& c, double d_z) {
+    WheelRailKinematics kk = k;
+    kk.d_z = d_z;
+    WheelRailForces ff;
+    c.evaluate(kk, ff);
+    return ff.vertical;
+  };
+  const double h = 1e-7;
+  const double k_soft = (vertical_at(on_soft, k.d_z - h) - vertical_at(on_soft, k.d_z + h)) / (2 * h);
+  const double d_rigid = -on_rigid.static_vertical_approach(load);
+  const double k_hertz = (vertical_at(on_rigid, d_rigid - h) - vertical_at(on_rigid, d_rigid + h)) / (2 * h);
+  const double expected = 1 / (1 / k_hertz + 1 / k_z);
+  std::printf("fastener: Hertz %.4g N/m, in series with %.4g N/m: %.4g (expected %.4g)\n", k_hertz, k_z, k_soft,
+              expected);
+  EXPECT_NEAR(k_soft, expected, 5e-3 * expected);
+  // A support 10⁶ times stiffer gives the rigid law back.
+  WheelRailParameters stiff;
+  stiff.rail_lateral_compliance = 1e-6 / k_y;
+  stiff.rail_vertical_compliance = 1e-6 / k_z;
+  WheelRailContact on_stiff(table, stiff);
+  EXPECT_NEAR(vertical_at(on_stiff, d_rigid), load, 1e-4 * load);
+}
+
+// On the flange, the lateral restraint takes the flange force in series: for
+// the same lateral overlap the soft rail gives way and the force is lower, by
+// the series law along the flange normal: H_soft = H_rigid(δ − e·C·e·H_soft).
+TEST(ContactValidation, FastenerInSeriesWithTheFlange) {
+  WheelRailParameters rigid, soft;
+  soft.rail_lateral_compliance = 1 / 50e6;
+  soft.rail_vertical_compliance = 1 / 140e6;
+  const auto table = ContactGeometryTable::build(make_shinkansen_arc_wheel(), make_jis60_rail(), TrackGauge{}, rigid);
+  WheelRailContact on_rigid(table, rigid), on_soft(table, soft);
+  const double d_y = table.flangeway_clearance() + 0.002;
+  ContactGeometry g;
+  table.lookup(d_y, g);
+  ASSERT_TRUE(g[kFlangeZone].exists);
+  WheelRailKinematics k;
+  k.d_y = d_y;
+  k.d_z = g[kFlangeZone].rise - 2e-4;
+  k.speed = 10.0;
+  k.spin = k.speed / g[kFlangeZone].rolling_radius;
+  WheelRailForces fr, fs;
+  on_rigid.evaluate(k, fr);
+  on_soft.evaluate(k, fs);
+  ASSERT_TRUE(fs.flange_contact);
+  const double gamma = g[kFlangeZone].contact_angle;
+  const double a = std::sin(gamma) * std::sin(gamma) / 50e6 + std::cos(gamma) * std::cos(gamma) / 140e6;
+  const double H = fs.normal_force[kFlangeZone];
+  EXPECT_LT(H, fr.normal_force[kFlangeZone]);
+  // The same law at the approach reduced by the rail's yield.
+  const double hertz_approach = fr.normal_approach[kFlangeZone] - a * H;
+  EXPECT_NEAR(fs.normal_approach[kFlangeZone], hertz_approach, 1e-12);
+  const double relative = hertz_approach / g[kFlangeZone].hertz_constant;
+  EXPECT_NEAR(H, relative * std::sqrt(relative), 1e-9 * H);
+  std::printf("fastener on the flange (%.1f deg): H %.1f kN on a rigid rail, %.1f kN on its fastening; the rail "
+              "head moves %.3f mm to the field side\n",
+              gamma * 180 / M_PI, 1e-3 * fr.normal_force[kFlangeZone], 1e-3 * H, 1e3 * fs.rail_deflection_lateral);
+  EXPECT_GT(fs.rail_deflection_lateral, 0.0);
+}
+
 namespace {
 const ContactGeometryTable& derail_table() {
   static const ContactGeometryTable t =

@@ -1,0 +1,83 @@
+// The rail on fastener springs in series with the wheel–rail contact
+// (<track><fastener>, MODEL.md §3 and §7), through the whole solver.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "scene/document.hpp"
+#include "solver/model.hpp"
+#include "solver/simulation.hpp"
+
+namespace {
+
+const std::string kSource = QUAKERAIL_SOURCE_DIR;
+
+quakerail::solver::Model scene_with(const std::string& track, const std::string& excitation, double duration) {
+  const std::string xml = "<?xml version=\"1.0\"?>\n<scene name=\"fastener\">\n  <include file=\"" + kSource +
+                          "/scenes/vehicles/shinkansen.xml\"/>\n  <train speed=\"300 km/h\"><car/></train>\n" +
+                          track + excitation + "  <solver duration=\"" + std::to_string(duration) +
+                          " s\" time-step=\"1e-4 s\"/>\n  <output rate=\"1000 Hz\"/>\n</scene>\n";
+  return quakerail::solver::compile(quakerail::scene::read_scene_text(xml, "fastener.xml"));
+}
+
+const char* kFastened = R"(  <track><fastener lateral-stiffness="50 MN/m" vertical-stiffness="140 MN/m"/></track>
+)";
+const char* kPaperSine = R"(  <excitation><lateral><sine frequency="1 Hz" amplitude="3.8 m/s^2" waves="5"/></lateral></excitation>
+)";
+
+// Source: a spring under a static load. Running undisturbed, each rail head
+// sits the wheel's static load over the vertical stiffness below its
+// unloaded position: P/k_z (the contact angle's share cos²γ of the normal
+// force on 2° treads moves it by less than 0.2 %); tolerance 0.5 %.
+TEST(FastenerRegression, RailHeadsSitOnTheirSpringsUnderTheStaticLoad) {
+  const auto model = scene_with(kFastened, "", 0.5);
+  ASSERT_TRUE(model.track.has_fastener());
+  quakerail::solver::Simulation s(model);
+  ASSERT_EQ(s.run().status, quakerail::solver::RunStatus::Completed);
+  const auto& h = s.history();
+  for (const auto& wheel : model.train.wheels) {
+    const int z = h.channel_index(wheel.name + ".fastener-z"), y = h.channel_index(wheel.name + ".fastener-y");
+    ASSERT_GE(z, 0);
+    ASSERT_GE(y, 0);
+    const double got = -h.value(h.rows() - 1, z), expected = wheel.static_load / 140e6;
+    EXPECT_NEAR(got, expected, 5e-3 * expected) << wheel.name;
+    // The tread's contact angle pushes each rail outwards (field side) a little.
+    EXPECT_GT(wheel.side * h.value(h.rows() - 1, y), 0.0) << wheel.name;
+    EXPECT_LT(std::abs(h.value(h.rows() - 1, y)), 0.1 * expected) << wheel.name;
+  }
+}
+
+// The paper's excitation still derails the car on fastened rails; the
+// lateral restraint yields under the flange (printed: the time and the
+// largest lateral deflection beside the rigid support's derailment).
+TEST(FastenerRegression, PaperExcitationDerailsOnFastenedRails) {
+  const auto fastened = scene_with(kFastened, kPaperSine, 2.0);
+  const auto rigid = scene_with("  <track/>\n", kPaperSine, 2.0);
+  quakerail::solver::Simulation a(fastened), b(rigid);
+  ASSERT_EQ(a.run().status, quakerail::solver::RunStatus::Completed);
+  ASSERT_EQ(b.run().status, quakerail::solver::RunStatus::Completed);
+  auto first_derailment = [](const quakerail::solver::Simulation& s) {
+    for (const auto& e : s.events())
+      if (e.kind == "derailment") return e.time;
+    return -1.0;
+  };
+  const double t_fastened = first_derailment(a), t_rigid = first_derailment(b);
+  double largest = 0.0;
+  const auto& h = a.history();
+  for (const auto& wheel : fastened.train.wheels) {
+    const int y = h.channel_index(wheel.name + ".fastener-y");
+    for (size_t r = 0; r < h.rows() && h.value(r, 0) < t_fastened; ++r)
+      largest = std::max(largest, std::abs(h.value(r, y)));
+  }
+  std::printf("[fastener] first derailment %.4f s (rigid support %.4f s); largest lateral rail deflection before "
+              "it %.3f mm\n", t_fastened, t_rigid, 1e3 * largest);
+  EXPECT_GT(t_fastened, 0.0);
+  EXPECT_GT(t_rigid, 0.0);
+  // A flange force of 10–40 kN on 50 MN/m: tenths of a millimetre to a millimetre.
+  EXPECT_GT(largest, 0.1e-3);
+  EXPECT_LT(largest, 5e-3);
+}
+
+}  // namespace
