@@ -17,6 +17,11 @@ target_link_libraries(quakerail_engine
   PRIVATE tinyxml2::tinyxml2 nlohmann_json::nlohmann_json Spectra::Spectra assimp::assimp
           PkgConfig::OSMESA PNG::PNG Freetype::Freetype)
 
+# The Bullet engine's mesh collisions load the body meshes from the project's
+# meshes/ (QUAKERAIL_MESHES overrides it at run time).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/bullet/bullet_engine.cpp PROPERTIES
+  COMPILE_DEFINITIONS QUAKERAIL_MESH_DIR="${PROJECT_SOURCE_DIR}/meshes")
+
 # Text overlays on rendered frames: FreeType with a Debian TrueType font
 # (fonts-dejavu-core), located here; QUAKERAIL_FONT overrides it at run time.
 find_package(Freetype REQUIRED)

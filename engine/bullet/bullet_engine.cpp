@@ -4,11 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <vector>
 
 #include "bullet/soft_row.hpp"
 #include "common/error.hpp"
 #include "contact/post_derailment.hpp"
+#include "geometry/triangle_mesh.hpp"
 #include "structure/flexible_structure.hpp"
 #include "structure/modal_integration.hpp"
 
@@ -79,6 +82,24 @@ class WheelRailConstraint : public btTypedConstraint {
   btScalar getParam(int, int) const override { return 0; }
 };
 
+#ifndef QUAKERAIL_MESH_DIR
+#define QUAKERAIL_MESH_DIR "meshes"
+#endif
+
+// Mesh collisions (<solver bullet-collisions="meshes">): collision filter
+// groups (the train's bodies meet only the structure's meshes), the hulls'
+// margin (Bullet's default 4 cm would keep a body that far off a wall) and
+// the restitution of every collision (a plastic blow: the paper's laws give
+// their own restitution through damping; the meshes' contact keeps none).
+constexpr int kTrainGroup = 1, kStructureGroup = 2;
+constexpr double kHullMargin = 0.005;  // m
+constexpr double kCollisionRestitution = 0.0;
+
+std::string mesh_directory() {
+  const char* env = std::getenv("QUAKERAIL_MESHES");
+  return env && *env ? env : QUAKERAIL_MESH_DIR;
+}
+
 }  // namespace
 
 struct BulletEngine::Impl {
@@ -121,6 +142,90 @@ struct BulletEngine::Impl {
   Eigen::VectorXd previous_velocity;
   bool prepared = false;
   bool started = false;  // bodies set from a state (a resumed run starts with step())
+  // Mesh collisions: per body its convex hull (null: no shape, the wheelsets),
+  // per collision mesh its triangles and BVH shape, and the kinematic copies
+  // of each mesh placed along the train (see place_structure()).
+  bool collisions = false;
+  std::vector<std::unique_ptr<btConvexHullShape>> hulls;
+  std::vector<std::unique_ptr<btTriangleMesh>> structure_triangles;
+  std::vector<std::unique_ptr<btBvhTriangleMeshShape>> structure_shapes;
+  struct StructureCopy {
+    int mesh = 0;
+    int slot = 0;  // copy k of a repeating mesh lives in slot k mod copies
+    std::unique_ptr<btRigidBody> body;
+  };
+  std::vector<StructureCopy> structure_copies;
+  std::vector<int> copies_per_mesh;
+  std::vector<double> mesh_x_min, mesh_x_max;
+  double train_x_min = 1e300, train_x_max = -1e300;  // world x the train's hulls can reach (with a margin)
+
+  /// Places the structure's meshes for the world at `time`. The world is the
+  /// ground frame carried along the track at V: a point at track position x
+  /// sits at world x − (car_start[0] + V·t) (read_body's nominal positions).
+  /// Each copy is a kinematic body: its transform at t and, as Bullet's
+  /// previous transform, the same copy a step earlier, so that Bullet gives it
+  /// the velocity −V along x (the wall slides past the train: friction along
+  /// the track). A repeating mesh keeps `copies` copies covering the train's
+  /// extent; copy k of the mesh sits at k·repeat.
+  void place_structure(double time) {
+    const double dt = model.solver.time_step, V = model.train.speed;
+    const double shift = model.train.car_start[0] + V * time;
+    for (StructureCopy& c : structure_copies) {
+      const solver::CollisionMesh& mesh = model.collision_meshes[c.mesh];
+      long k = 0;
+      if (mesh.repeat > 0) {
+        const int n = copies_per_mesh[c.mesh];
+        const long first = static_cast<long>(std::ceil((train_x_min + shift - mesh_x_max[c.mesh]) / mesh.repeat));
+        // The copy index in [first, first + n) that lives in this slot.
+        const long r = ((first % n) + n) % n;
+        k = first + ((c.slot - r) % n + n) % n;
+      }
+      const double x = k * mesh.repeat - shift;
+      btTransform now(btMatrix3x3::getIdentity(), btVector3(x, 0, 0));
+      btTransform before(btMatrix3x3::getIdentity(), btVector3(x + V * dt, 0, 0));
+      c.body->setWorldTransform(now);
+      c.body->setInterpolationWorldTransform(before);
+      c.body->setLinearVelocity(btVector3(-V, 0, 0));
+      c.body->setInterpolationLinearVelocity(btVector3(-V, 0, 0));
+    }
+  }
+
+  /// After Bullet's step: per body the normal force of its collisions (Σ
+  /// impulses / dt), the deepest penetration and the mesh that pushed hardest.
+  std::vector<double> best_force;  // per body, record_collisions' scratch
+  void record_collisions(Scratch& scratch) {
+    if (scratch.collision_force.size() != bodies.size()) return;
+    std::fill(scratch.collision_force.begin(), scratch.collision_force.end(), 0.0);
+    std::fill(scratch.collision_penetration.begin(), scratch.collision_penetration.end(), 0.0);
+    std::fill(scratch.collision_mesh.begin(), scratch.collision_mesh.end(), -1);
+    if (!collisions) return;
+    const double dt = model.solver.time_step;
+    std::vector<double>& best = best_force;
+    best.assign(bodies.size(), 0.0);
+    btCollisionDispatcher& d = dispatcher;
+    for (int i = 0; i < d.getNumManifolds(); ++i) {
+      const btPersistentManifold* manifold = d.getManifoldByIndexInternal(i);
+      const btCollisionObject* a = manifold->getBody0();
+      const btCollisionObject* b = manifold->getBody1();
+      // Train bodies carry their index (≥ 0), structure copies −1 − mesh.
+      if (a->getUserIndex() < 0) std::swap(a, b);
+      const int body = a->getUserIndex(), mesh = -1 - b->getUserIndex();
+      if (body < 0 || mesh < 0) continue;
+      double impulse = 0.0, depth = 0.0;
+      for (int p = 0; p < manifold->getNumContacts(); ++p) {
+        const btManifoldPoint& point = manifold->getContactPoint(p);
+        impulse += point.getAppliedImpulse();
+        depth = std::max(depth, -static_cast<double>(point.getDistance()));
+      }
+      const double force = impulse / dt;
+      scratch.collision_force[body] += force;
+      scratch.collision_penetration[body] = std::max(scratch.collision_penetration[body], depth);
+      if (force > best[body]) {
+        best[body] = force;
+        scratch.collision_mesh[body] = mesh;
+      }
+    }
+  }
 
   explicit Impl(const Model& m) : model(m) {}
 
@@ -531,10 +636,30 @@ BulletEngine::BulletEngine(const Model& model) : impl_(std::make_unique<Impl>(mo
   info.m_damping = 1.0;  // the soft-row mapping assumes Bullet's full velocity error
   info.m_leastSquaresResidualThreshold = 0.0;
   info.m_solverMode &= ~SOLVER_RANDMIZE_ORDER;  // deterministic
+  m.collisions = model.solver.bullet_collisions == "meshes";
+  m.hulls.resize(train.bodies.size());
+  if (m.collisions) {
+    // Convex hulls of the car body and bogie meshes (origin at the body's CG:
+    // meshes/README.md); the wheelsets' contact is the wheel–rail law's alone.
+    const std::filesystem::path dir = mesh_directory();
+    const geometry::TriangleMesh car_body = geometry::load_mesh((dir / "car_body.obj").string());
+    const geometry::TriangleMesh bogie = geometry::load_mesh((dir / "bogie_frame.obj").string());
+    for (size_t b = 0; b < train.bodies.size(); ++b) {
+      const vehicle::BodyKind kind = train.bodies[b].kind;
+      if (kind == vehicle::BodyKind::Wheelset) continue;
+      auto hull = std::make_unique<btConvexHullShape>();
+      for (const Eigen::Vector3d& v : (kind == vehicle::BodyKind::CarBody ? car_body : bogie).vertices)
+        hull->addPoint(bt(v), false);
+      hull->recalcLocalAabb();
+      hull->setMargin(kHullMargin);
+      m.hulls[b] = std::move(hull);
+    }
+  }
   for (size_t b = 0; b < train.bodies.size(); ++b) {
     const Body& body = train.bodies[b];
     const btVector3 inertia(body.ixx, body.iyy, body.izz);
-    btRigidBody::btRigidBodyConstructionInfo ci(body.mass, nullptr, &m.shape, inertia);
+    btCollisionShape* shape = m.hulls[b] ? static_cast<btCollisionShape*>(m.hulls[b].get()) : &m.shape;
+    btRigidBody::btRigidBodyConstructionInfo ci(body.mass, nullptr, shape, inertia);
     ci.m_linearDamping = ci.m_angularDamping = 0.0;
     auto rb = std::make_unique<btRigidBody>(ci);
     const btVector3 p(train.car_start[body.car] + body.x_offset - train.car_start[0], 0.0, body.cg_height);
@@ -543,8 +668,56 @@ BulletEngine::BulletEngine(const Model& model) : impl_(std::make_unique<Impl>(mo
     rb->setActivationState(DISABLE_DEACTIVATION);
     rb->setLinearFactor(btVector3(0, 1, 1));  // forward motion prescribed
     if (body.kind == vehicle::BodyKind::Wheelset) rb->setAngularFactor(btVector3(1, 0, 1));  // spin prescribed
-    m.world.addRigidBody(rb.get(), 0, 0);  // no collision pairs
+    rb->setUserIndex(static_cast<int>(b));
+    if (m.hulls[b]) {
+      rb->setFriction(1.0);  // the pair's friction is the structure's μ (Bullet multiplies the two)
+      rb->setRestitution(kCollisionRestitution);
+      m.world.addRigidBody(rb.get(), kTrainGroup, kStructureGroup);  // the structure only, not the train
+      btVector3 lo, hi;
+      m.hulls[b]->getAabb(btTransform::getIdentity(), lo, hi);
+      m.train_x_min = std::min(m.train_x_min, p.x() + lo.x());
+      m.train_x_max = std::max(m.train_x_max, p.x() + hi.x());
+    } else {
+      m.world.addRigidBody(rb.get(), 0, 0);  // no collision pairs
+    }
     m.bodies.push_back(std::move(rb));
+  }
+  if (m.collisions) {
+    // The structure's meshes: static triangle meshes (BVH) on kinematic bodies
+    // carried past the train (place_structure). Margin: the yaw and roll of a
+    // car body reach little beyond its nominal extent along x.
+    m.train_x_min -= 2.0;
+    m.train_x_max += 2.0;
+    for (size_t j = 0; j < model.collision_meshes.size(); ++j) {
+      const solver::CollisionMesh& mesh = model.collision_meshes[j];
+      auto triangles = std::make_unique<btTriangleMesh>(true, false);
+      for (const Eigen::Vector3i& t : mesh.mesh.triangles)
+        triangles->addTriangle(bt(mesh.mesh.vertices[t[0]]), bt(mesh.mesh.vertices[t[1]]),
+                               bt(mesh.mesh.vertices[t[2]]), false);
+      auto shape = std::make_unique<btBvhTriangleMeshShape>(triangles.get(), true);
+      const Eigen::AlignedBox3d box = mesh.mesh.bounds();
+      m.mesh_x_min.push_back(box.min().x());
+      m.mesh_x_max.push_back(box.max().x());
+      const int copies = mesh.repeat > 0 ? static_cast<int>(std::floor((m.train_x_max - m.train_x_min +
+                                                                         box.max().x() - box.min().x()) /
+                                                                        mesh.repeat)) + 2
+                                         : 1;
+      m.copies_per_mesh.push_back(copies);
+      for (int k = 0; k < copies; ++k) {
+        btRigidBody::btRigidBodyConstructionInfo ci(0.0, nullptr, shape.get(), btVector3(0, 0, 0));
+        auto rb = std::make_unique<btRigidBody>(ci);
+        rb->setCollisionFlags(rb->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+        rb->setActivationState(DISABLE_DEACTIVATION);
+        rb->setUserIndex(-1 - static_cast<int>(j));
+        rb->setFriction(mesh.friction);
+        rb->setRestitution(kCollisionRestitution);
+        m.world.addRigidBody(rb.get(), kStructureGroup, kTrainGroup);
+        m.structure_copies.push_back({static_cast<int>(j), k, std::move(rb)});
+      }
+      m.structure_triangles.push_back(std::move(triangles));
+      m.structure_shapes.push_back(std::move(shape));
+    }
+    m.place_structure(0.0);
   }
   for (const vehicle::Wheel& wheel : train.wheels) {
     auto c = std::make_unique<WheelRailConstraint>(*m.bodies[wheel.body]);
@@ -578,6 +751,7 @@ BulletEngine::~BulletEngine() {
   Impl& m = *impl_;
   for (auto& c : m.wheel_constraints) m.world.removeConstraint(c.get());
   for (auto& rb : m.bodies) m.world.removeRigidBody(rb.get());
+  for (auto& c : m.structure_copies) m.world.removeRigidBody(c.body.get());
 }
 
 void BulletEngine::start(State& state, Scratch& scratch) {
@@ -639,7 +813,9 @@ solver::StepReport BulletEngine::step(State& state, Scratch& scratch) {
   if (!m.prepared || m.modes_changed(state)) m.prepare(state.time, state, scratch);
   m.previous_velocity = state.velocity;
   m.clear_feedback();
+  if (m.collisions) m.place_structure(state.time);
   m.world.stepSimulation(dt, 0);  // one internal step of exactly dt
+  m.record_collisions(scratch);
   m.prepared = false;
   if (m.flexible) m.advance_modes(state.time, state, scratch);
   m.project_wheelsets();

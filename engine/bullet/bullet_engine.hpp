@@ -25,6 +25,11 @@
 // loaded by the opposite of the wheels' forces of that step (a partitioned
 // scheme, bullet_engine.cpp advance_modes); the nonlinear springs commit once
 // per step. The State is laid out as the modal solver's (train DOF, then q).
+// <solver bullet-collisions="meshes"> adds Bullet's own collisions: convex
+// hulls of the car body and bogie meshes against the meshes of a rigid
+// structure's contact surfaces, kinematic bodies carried past the train at −V
+// (bullet_engine.cpp place_structure, docs/model.md §7b); the impulses are
+// reported per body in Scratch::collision_force.
 // One internal step per time step, a fixed number of solver iterations:
 // deterministic.
 #include <memory>

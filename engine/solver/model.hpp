@@ -7,6 +7,7 @@
 
 #include "contact/wheel_rail.hpp"
 #include "excitation/ground_motion.hpp"
+#include "geometry/triangle_mesh.hpp"
 #include "scene/document.hpp"
 #include "vehicle/train_model.hpp"
 
@@ -50,6 +51,9 @@ struct SolverSettings {
   /// lever arms, or on the rotated attachment points (large rotations, with the
   /// preloads' geometric stiffness).
   std::string bullet_kinematics = "small-angle";
+  /// Bullet engine: "off", or "meshes" (collision shapes from the body meshes
+  /// against the rigid structure's contact-surface meshes, collision_meshes).
+  std::string bullet_collisions = "off";
   double duration = 10.0;       ///< s
   double time_step = 1e-4;      ///< s
   double tolerance = 1e-7;      ///< relative change of the iterate
@@ -60,6 +64,16 @@ struct SolverSettings {
 struct OutputSettings {
   double rate = 1000.0;  ///< Hz
   bool bodies = true, wheels = true, ground = true, solver = true, structure = true;
+};
+
+/// A ground-fixed mesh the Bullet engine's body shapes collide with
+/// (<solver bullet-collisions="meshes">): the whole mesh of a rigid
+/// structure's <contact-surface> (track frame), once per distinct file and repeat.
+struct CollisionMesh {
+  std::string name;  ///< the contact surfaces using it, joined by '+'
+  geometry::TriangleMesh mesh;
+  double repeat = 0.0;    ///< m: repeats along the rail with this period (0: once)
+  double friction = 0.3;  ///< Coulomb μ: the first of its surfaces' contact-law friction
 };
 
 struct Model {
@@ -75,6 +89,8 @@ struct Model {
   std::shared_ptr<const structure::FlexibleStructure> structure;
   SolverSettings solver;
   OutputSettings output;
+  /// Bullet collisions only (bullet-collisions="meshes", rigid structure); empty otherwise.
+  std::vector<CollisionMesh> collision_meshes;
 
   int mode_count() const;
   /// Unknowns of the solver: the train's DOF, then the structure's modes.

@@ -1,5 +1,6 @@
 #include "solver/simulation.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -128,6 +129,7 @@ Simulation::Simulation(const Model& model)
   history_ = output::TimeHistory(make_channels(), rows);
   events_.reserve(4096);
   if (model.body_contact) body_contact_monitor_ = bodycontact::ContactMonitor(model.body_contact->points.size());
+  collision_records_.assign(scratch_.collision_force.size(), CollisionRecord{});
   double mass = 0.0, height = 0.0;
   for (const vehicle::Body& b : model.train.bodies) {
     mass += b.mass;
@@ -238,6 +240,14 @@ std::vector<output::Channel> Simulation::make_channels() const {
       c.push_back({"structure." + s.name + ".reaction-z", "N"});
     }
   }
+  // Bullet mesh collisions: normal force and penetration per body with a
+  // shape, the largest over the steps since the previous sample.
+  if (!scratch_.collision_force.empty())
+    for (const auto& b : train.bodies) {
+      if (b.kind == vehicle::BodyKind::Wheelset) continue;
+      c.push_back({b.name + ".collision-force", "N"});
+      c.push_back({b.name + ".collision-penetration", "m"});
+    }
   return c;
 }
 
@@ -312,6 +322,15 @@ void Simulation::record() {
       row[i++] = reaction.z();
     }
   }
+  if (!scratch_.collision_force.empty())
+    for (size_t b = 0; b < model_.train.bodies.size(); ++b) {
+      if (model_.train.bodies[b].kind == vehicle::BodyKind::Wheelset) continue;
+      // The largest since the last sample: a collision may last one step only.
+      CollisionRecord& r = collision_records_[b];
+      row[i++] = r.sample_force;
+      row[i++] = r.sample_penetration;
+      r.sample_force = r.sample_penetration = 0.0;
+    }
 }
 
 void Simulation::update_events() {
@@ -392,6 +411,39 @@ void Simulation::update_body_contact_events() {
   }
 }
 
+void Simulation::update_collision_events() {
+  if (scratch_.collision_force.empty()) return;
+  for (size_t b = 0; b < collision_records_.size(); ++b) {
+    CollisionRecord& r = collision_records_[b];
+    const double force = scratch_.collision_force[b];
+    r.sample_force = std::max(r.sample_force, force);
+    r.sample_penetration = std::max(r.sample_penetration, scratch_.collision_penetration[b]);
+    const bool touching = force > 0.0;
+    const vehicle::Body& body = model_.train.bodies[b];
+    if (touching) {
+      if (!r.active) {
+        r.active = true;
+        r.mesh = scratch_.collision_mesh[b];
+        r.peak_force = 0.0;
+        if (events_.size() < events_.capacity())
+          events_.push_back({state_.time, "body-collision", body.car + 1, 0, body.name,
+                             r.mesh >= 0 ? model_.collision_meshes[r.mesh].name : "", force, "N"});
+      }
+      if (force > r.peak_force) {
+        r.peak_force = force;
+        r.peak_time = state_.time;
+      }
+    } else if (r.active) {
+      r.active = false;
+      const std::string mesh = r.mesh >= 0 ? model_.collision_meshes[r.mesh].name : "";
+      if (events_.size() + 2 <= events_.capacity()) {
+        events_.push_back({r.peak_time, "body-collision-peak", body.car + 1, 0, body.name, mesh, r.peak_force, "N"});
+        events_.push_back({state_.time, "body-collision-end", body.car + 1, 0, body.name, mesh, 0.0, "N"});
+      }
+    }
+  }
+}
+
 void Simulation::set_initial_state(const Eigen::VectorXd& position, const Eigen::VectorXd& velocity) {
   if (state_.steps != 0)
     throw PhaseError("Simulation::set_initial_state: called after the run has started (at t = " +
@@ -429,6 +481,7 @@ RunResult Simulation::run(const std::function<void(double)>& progress, double un
     else integrator_.initial_acceleration(state_.time, state_.position, state_.velocity, state_.acceleration, force);
     update_events();
     update_body_contact_events();
+    update_collision_events();
     record();
     state_.energy_input = kinetic_energy(model_, state_.velocity);
   }
@@ -472,6 +525,7 @@ RunResult Simulation::run(const std::function<void(double)>& progress, double un
     ++state_.steps;
     update_events();
     update_body_contact_events();
+    update_collision_events();
     if (state_.steps % steps_per_sample_ == 0) record();
     if (progress && state_.steps % report_every == 0) progress(static_cast<double>(state_.steps) / total_steps);
     if (stop_ && stop_(*this)) {

@@ -19,7 +19,9 @@ namespace quakerail::solver {
 struct Event {
   double time = 0.0;
   std::string kind;    ///< flange-contact, flange-contact-end, wheel-lift, wheel-landing, derailment, touch-down, re-railing,
-                       ///< body-contact, body-contact-end, body-contact-peak (censor point in `wheel`, surface in `side`)
+                       ///< body-contact, body-contact-end, body-contact-peak (censor point in `wheel`, surface in `side`),
+                       ///< body-collision, body-collision-peak, body-collision-end (Bullet mesh collisions: the
+                       ///< body's name in `wheel`, the collision mesh in `side`)
   int car = 0;         ///< 1-based
   int wheelset = 0;    ///< 1-based within the car
   std::string wheel;   ///< left | right
@@ -79,6 +81,8 @@ class Simulation {
   friend struct CheckpointAccess;  // solver/checkpoint.cpp saves and restores what the loop keeps
   void update_events();
   void update_body_contact_events();
+  /// body-collision / -peak / -end events of the Bullet mesh collisions (bullet-collisions="meshes").
+  void update_collision_events();
   void record();
   std::vector<output::Channel> make_channels() const;
 
@@ -92,6 +96,13 @@ class Simulation {
   long steps_per_sample_ = 1;
   int last_iterations_ = 0;
   bodycontact::ContactMonitor body_contact_monitor_;
+  struct CollisionRecord {
+    bool active = false;
+    int mesh = -1;
+    double peak_force = 0.0, peak_time = 0.0;
+    double sample_force = 0.0, sample_penetration = 0.0;  ///< largest since the last recorded sample
+  };
+  std::vector<CollisionRecord> collision_records_;  ///< per body (not checkpointed: a resumed run starts free)
   /// The state before the step in progress: what a failed run keeps.
   State last_good_;
   /// J, ½·M·V² + M·g·h: the forward travel and a fall through the CG height (runaway-energy bound).
