@@ -140,6 +140,10 @@ void evaluate_attached_pair(const Surface& surface, const Eigen::Vector3d& at, c
     for (int k = 0; k < 3; ++k) u += w[k] * attachment.vertex_displacement(t[k], modal);
     return u;
   };
+  if (rest_surface.out_of_reach(at, kReachDistance)) {
+    out.distance = rest_surface.bounds().exteriorDistance(at);
+    return;
+  }
   SurfacePoint sp;
   rest_surface.closest_point(at, query, sp);
   if (!sp.found) return;
@@ -173,6 +177,10 @@ void evaluate_pair(const Surface& surface, const Eigen::Vector3d& at, const Eige
   if (surface.repeat > 0.0) {
     const double x0 = surface.geometry.x_min();
     local.x() = x0 + (at.x() - x0) - surface.repeat * std::floor((at.x() - x0) / surface.repeat);
+  }
+  if (surface.geometry.out_of_reach(local, kReachDistance)) {
+    out.distance = surface.geometry.bounds().exteriorDistance(local);
+    return;
   }
   SurfacePoint sp;
   surface.geometry.closest_point(local, query, sp);

@@ -85,7 +85,7 @@ struct PairResult {
   double friction_force = 0.0; ///< N, magnitude along Γ
   Eigen::Vector3d force_on_body{0, 0, 0};   ///< N, track frame
   Eigen::Vector3d contact_point{0, 0, 0};   ///< on Γ, track frame (m)
-  double distance = 0.0;    ///< m, from C to Γ
+  double distance = 0.0;    ///< m, from C to Γ (to Γ's bounds when out of reach: a lower bound)
   int triangle = -1;        ///< Γ's triangle of the closest point
   Eigen::Vector3d weights{0, 0, 0};  ///< barycentric coordinates of the closest point in it
 };
@@ -106,6 +106,11 @@ struct BodyContactScratch {
   explicit BodyContactScratch(const BodyContactModel& model);
   BodyContactScratch() = default;
 };
+
+/// A censor point farther than this from a Γ's bounds, on the track's side, is
+/// not looked up on it (the far wall): no contact force could start there
+/// within a step, and a structure moves Γ by far less.
+inline constexpr double kReachDistance = 1.0;  // m
 
 /// Adds the contact forces on the car bodies to Q (generalised, through the
 /// small-angle kinematics u_C = u + θ × r) and fills scratch with δ_C, F_C and

@@ -111,9 +111,11 @@ ContactSurface::ContactSurface(const geometry::TriangleMesh& mesh, const Surface
     throw std::invalid_argument("no face of the mesh lies between L1 and L2" + range);
   x_min_ = 1e300;
   x_max_ = -1e300;
+  bounds_.setEmpty();
   for (const Eigen::Vector3d& v : vertices_) {
     x_min_ = std::min(x_min_, v.x());
     x_max_ = std::max(x_max_, v.x());
+    bounds_.extend(v);
   }
   // The query point as a one-triangle mesh collapsed to a point: mesh–mesh
   // distance needs no per-query work on the probe, whereas a sphere probe makes
@@ -143,6 +145,7 @@ ContactSurface ContactSurface::clone() const {
   copy.faces_top_ = faces_top_;
   copy.x_min_ = x_min_;
   copy.x_max_ = x_max_;
+  copy.bounds_ = bounds_;
   copy.probe_ = probe_;  // never modified: shared
   copy.build_bvh();
   return copy;
@@ -175,6 +178,13 @@ void ContactSurface::update_vertices(const std::vector<Eigen::Vector3d>& moved) 
   bvh.updateSubModel(vertices_);
   bvh.endUpdateModel(/*refit=*/true, /*bottomup=*/true);
   bvh.computeLocalAABB();
+}
+
+bool ContactSurface::out_of_reach(const Eigen::Vector3d& query, double margin) const {
+  // Behind Γ's side: beyond the face nearest to the track (a point through the wall is never skipped).
+  const bool behind = definition_.side == WallSide::Left ? query.y() > bounds_.min().y()
+                                                         : query.y() < bounds_.max().y();
+  return !behind && bounds_.exteriorDistance(query) > margin;
 }
 
 void ContactSurface::closest_point(const Eigen::Vector3d& query, SurfaceQuery& scratch, SurfacePoint& out) const {

@@ -6,6 +6,7 @@
 // one-point mesh); the vertices may be moved and the BVH refitted for a
 // deforming structure.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <memory>
 #include <string>
 #include <vector>
@@ -103,6 +104,12 @@ class ContactSurface {
   /// Extent of Γ along the rail (m).
   double x_min() const { return x_min_; }
   double x_max() const { return x_max_; }
+  /// Bounds of Γ (its vertices as built; m).
+  const Eigen::AlignedBox3d& bounds() const { return bounds_; }
+  /// True when a point at `query` (as given to closest_point) cannot touch Γ:
+  /// farther than `margin` from Γ's bounds and not behind Γ's side of them
+  /// (beyond the face nearest to the track). Saves the query for the far wall.
+  bool out_of_reach(const Eigen::Vector3d& query, double margin) const;
 
  private:
   ContactSurface() = default;
@@ -113,6 +120,7 @@ class ContactSurface {
   std::vector<Eigen::Vector3i> triangles_;
   std::vector<Eigen::Vector3d> triangle_normals_;  ///< outward (towards the track)
   double faces_bottom_ = 0.0, faces_top_ = 0.0, x_min_ = 0.0, x_max_ = 0.0;
+  Eigen::AlignedBox3d bounds_;
   std::shared_ptr<fcl::CollisionGeometry<double>> bvh_;
   std::shared_ptr<fcl::CollisionGeometry<double>> probe_;  ///< a one-triangle mesh collapsed to the query point
 };

@@ -143,6 +143,25 @@ TEST(BodyContactSurface, RepeatAndIrregularity) {
 // A query allocates nothing: the probe is a one-point mesh, so FCL's
 // mesh–mesh distance has no bounding volume to fit to it per query (a sphere
 // probe made FCL allocate twice per query through Sphere::getBoundVertices).
+// The far wall is not looked up: a point more than kReachDistance in front of
+// Γ's bounds is out of reach; a point within it, or behind the wall however
+// deep, is looked up (and a point 3 m through the wall still contacts).
+TEST(BodyContactSurface, FarPointsAreOutOfReachButNeverPointsBehindTheWall) {
+  const Surface s = make_surface();  // inner face at y = −2.1 m, from z = 0 to 2.4 m
+  EXPECT_TRUE(s.geometry.out_of_reach({0.0, 1.69, 1.7}, bodycontact::kReachDistance));   // the left corner
+  EXPECT_FALSE(s.geometry.out_of_reach({0.0, -1.5, 1.7}, bodycontact::kReachDistance));  // 0.6 m in front
+  EXPECT_FALSE(s.geometry.out_of_reach({0.0, -5.1, 1.7}, bodycontact::kReachDistance));  // 3 m behind
+  EXPECT_TRUE(s.geometry.out_of_reach({40.0, -1.9, 1.7}, bodycontact::kReachDistance));  // past the wall's end
+  SurfaceQuery query;
+  PairResult far, behind;
+  evaluate_pair(s, {0.0, 1.69, 1.7}, {0, 0, 0}, query, far);
+  EXPECT_FALSE(far.inside);
+  EXPECT_NEAR(far.distance, 1.69 + 2.1, 1e-12);  // to the bounds: a lower bound of the distance to Γ
+  evaluate_pair(s, {0.0, -5.1, 1.7}, {0, 0, 0}, query, behind);
+  EXPECT_TRUE(behind.in_contact);
+  EXPECT_NEAR(behind.delta, 3.0, 1e-9);
+}
+
 TEST(BodyContactSurface, QueryAllocatesNothing) {
   const Surface s = make_surface();
   SurfaceQuery query;

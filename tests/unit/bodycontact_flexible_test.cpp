@@ -201,6 +201,10 @@ TEST(BodyContactFlexible, SearchAtRestFindsTheMovedWall) {
       const bc::PairResult& pair = scratch.pairs[p * surfaces + 1];
       Eigen::Vector3d at, rate;
       bc::censor_point_motion(model.body_contact->points[p], model.train, 0.0, x, v, &at, &rate);
+      if (right.geometry.out_of_reach(at, bc::kReachDistance)) {  // the left corners: not looked up
+        EXPECT_FALSE(pair.in_contact);
+        continue;
+      }
       bc::SurfacePoint sp;
       moved.closest_point(at, query, sp);
       if (!sp.found || !sp.projects_inside) continue;
