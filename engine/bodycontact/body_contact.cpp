@@ -106,16 +106,6 @@ void apply_law(const Surface& surface, double x, const Eigen::Vector3d& at, cons
   out.force_on_body = normal * n + friction;
 }
 
-Eigen::Vector3d barycentric(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                            const Eigen::Vector3d& c) {
-  const Eigen::Vector3d e0 = b - a, e1 = c - a, e2 = p - a;
-  const double d00 = e0.dot(e0), d01 = e0.dot(e1), d11 = e1.dot(e1), d20 = e2.dot(e0), d21 = e2.dot(e1);
-  const double det = d00 * d11 - d01 * d01;
-  if (!(det > 0.0)) return {1.0, 0.0, 0.0};
-  const double w1 = (d11 * d20 - d01 * d21) / det, w2 = (d00 * d21 - d01 * d20) / det;
-  return {1.0 - w1 - w2, w1, w2};
-}
-
 /// One censor point C against a Γ on a flexible structure, at the current
 /// modal coordinates q and rates q̇. The search runs on Γ at rest (the
 /// reference configuration): the material point nearest to C is found on Γ at

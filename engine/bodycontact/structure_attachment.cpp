@@ -15,20 +15,6 @@ namespace {
 
 using Eigen::Vector3d;
 
-Vector3d barycentric(const Vector3d& p, const Vector3d& a, const Vector3d& b, const Vector3d& c) {
-  const Vector3d e0 = b - a, e1 = c - a, e2 = p - a;
-  const double d00 = e0.dot(e0), d01 = e0.dot(e1), d11 = e1.dot(e1), d20 = e2.dot(e0), d21 = e2.dot(e1);
-  const double det = d00 * d11 - d01 * d01;
-  if (!(det > 0.0)) return {1.0, 0.0, 0.0};  // degenerate face: follow its first corner
-  Vector3d w;
-  w[1] = (d11 * d20 - d01 * d21) / det;
-  w[2] = (d00 * d21 - d01 * d20) / det;
-  w[0] = 1.0 - w[1] - w[2];
-  // A closest point lies on the triangle: clean the round-off outside it.
-  w = w.cwiseMax(0.0);
-  return w / w.sum();
-}
-
 /// Accumulates (node, weight) entries of one Γ vertex, merging repeated nodes.
 struct Entries {
   std::vector<std::pair<int, double>> list;
@@ -85,6 +71,21 @@ void add_polygon(StructureFaces& out, const std::vector<int>& nodes, const std::
 }
 
 }  // namespace
+
+Eigen::Vector3d barycentric(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                            const Eigen::Vector3d& c) {
+  const Vector3d e0 = b - a, e1 = c - a, e2 = p - a;
+  const double d00 = e0.dot(e0), d01 = e0.dot(e1), d11 = e1.dot(e1), d20 = e2.dot(e0), d21 = e2.dot(e1);
+  const double det = d00 * d11 - d01 * d01;
+  if (!(det > 0.0)) return {1.0, 0.0, 0.0};  // degenerate face: follow its first corner
+  Vector3d w;
+  w[1] = (d11 * d20 - d01 * d21) / det;
+  w[2] = (d00 * d21 - d01 * d20) / det;
+  w[0] = 1.0 - w[1] - w[2];
+  // A closest point lies on the triangle: clean the round-off outside it.
+  w = w.cwiseMax(0.0);
+  return w / w.sum();
+}
 
 Eigen::Vector3d StructureAttachment::vertex_displacement(int v, const Eigen::Ref<const Eigen::VectorXd>& q) const {
   Vector3d u = Vector3d::Zero();

@@ -46,6 +46,12 @@ struct StructureAttachment {
   void add_vertex_force(int v, double w, const Eigen::Vector3d& force, Eigen::Ref<Eigen::VectorXd> modal_force) const;
 };
 
+/// Barycentric coordinates of a point p on triangle (a, b, c), cleaned of the
+/// round-off that puts a closest point just outside it (clamped to ≥ 0 and
+/// summing to 1); a degenerate triangle gives its first corner.
+Eigen::Vector3d barycentric(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                            const Eigen::Vector3d& c);
+
 /// Γ built from `faces` (structure_faces of the same model): every Γ vertex
 /// follows the nodes of the face it lies on.
 StructureAttachment attach_to_faces(const ContactSurface& surface, const StructureFaces& faces,

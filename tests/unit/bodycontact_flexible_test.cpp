@@ -24,7 +24,8 @@ const std::string kSource = QUAKERAIL_SOURCE_DIR;
 
 // A 40 m viaduct whose wall shells (0.2 m thick, mid-surface at y = ±1.85 m)
 // have their inner faces at ±1.75 m: 6 cm from the car body's sides.
-quakerail::solver::Model walled_viaduct(const std::string& surfaces) {
+quakerail::solver::Model walled_viaduct(const std::string& surfaces, const std::string& excitation = "",
+                                        const std::string& duration = "0.1 s") {
   const std::string xml = "<?xml version=\"1.0\"?>\n<scene name=\"walls\">\n  <include file=\"" + kSource +
                           "/scenes/vehicles/shinkansen.xml\"/>\n" + R"(
   <train speed="36 km/h" start="20 m"><car/></train>
@@ -34,8 +35,7 @@ quakerail::solver::Model walled_viaduct(const std::string& surfaces) {
              slab-elements-across="6" wall-height="3 m" wall-elements-high="3"/>
 )" + surfaces + R"(
   </structure>
-  <solver duration="0.1 s" time-step="1e-4 s"/>
-)" + "</scene>\n";
+)" + excitation + "  <solver duration=\"" + duration + "\" time-step=\"1e-4 s\"/>\n</scene>\n";
   return quakerail::solver::compile(quakerail::scene::read_scene_text(xml, "walls.xml"));
 }
 
@@ -268,21 +268,11 @@ TEST(BodyContactFlexible, MeshBoundToTheShellsActsAsTheShellFaces) {
 // The time loop with the car body in contact with the deforming walls (the
 // walls 6 cm away, a 1 Hz sine swaying the body into them) allocates nothing.
 TEST(BodyContactFlexible, StepsInContactWithTheWallsDoNotAllocate) {
-  const std::string xml = "<?xml version=\"1.0\"?>\n<scene name=\"walls\">\n  <include file=\"" + kSource +
-                          "/scenes/vehicles/shinkansen.xml\"/>\n" + R"(
-  <train speed="36 km/h" start="20 m"><car/></train>
-  <track/>
-  <structure kind="modal" modes="20" damping="0.02">
-    <viaduct blocks="1" spans-per-block="4" span="10 m" deck-width="3.7 m" column-spacing="2.4 m"
-             slab-elements-across="6" wall-height="3 m" wall-elements-high="3"/>
+  const auto model = walled_viaduct(R"(
     <contact-surface name="left-wall" side="left" lower="0 m" upper="2.4 m"/>
-    <contact-surface name="right-wall" side="right" lower="0 m" upper="2.4 m"/>
-  </structure>
-  <excitation><lateral><sine frequency="1 Hz" amplitude="2 m/s^2" waves="2"/></lateral></excitation>
-  <solver duration="0.6 s"/>
-</scene>
-)";
-  const auto model = quakerail::solver::compile(quakerail::scene::read_scene_text(xml, "walls.xml"));
+    <contact-surface name="right-wall" side="right" lower="0 m" upper="2.4 m"/>)",
+                                    R"(  <excitation><lateral><sine frequency="1 Hz" amplitude="2 m/s^2" waves="2"/></lateral></excitation>
+)", "0.6 s");
   quakerail::solver::Simulation simulation(model);
   ASSERT_EQ(simulation.run({}, 0.42).status, quakerail::solver::RunStatus::Completed);
   const long allocations = quakerail::testing::allocations_during([&] { simulation.run({}, 0.5); });
