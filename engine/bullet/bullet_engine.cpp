@@ -140,6 +140,7 @@ struct BulletEngine::Impl {
   std::vector<PlainForce> plain, step_force;
   bool small_angle = false;
   Eigen::VectorXd previous_velocity;
+  Eigen::VectorXd carried_velocity;  // Bullet's velocities while the forces are evaluated (prepare_step)
   bool prepared = false;
   bool started = false;  // bodies set from a state (a resumed run starts with step())
   // Mesh collisions: per body its convex hull (null: no shape, the wheelsets),
@@ -248,18 +249,22 @@ struct BulletEngine::Impl {
 
   void write_body(size_t b, const Eigen::VectorXd& x, const Eigen::VectorXd& v) {
     const Body& body = model.train.bodies[b];
-    double pos[5] = {0, 0, 0, 0, 0}, vel[5] = {0, 0, 0, 0, 0};
+    double pos[5] = {0, 0, 0, 0, 0};
     for (int s = 0; s < vehicle::kSlots; ++s)
-      if (body.dof[s] >= 0) {
-        pos[s] = x[body.dof[s]];
-        vel[s] = v[body.dof[s]];
-      }
+      if (body.dof[s] >= 0) pos[s] = x[body.dof[s]];
     btMatrix3x3 basis;
     basis.setEulerZYX(pos[2], pos[3], pos[4]);
-    btRigidBody& rb = *bodies[b];
-    rb.setCenterOfMassTransform(btTransform(basis, nominal[b] + btVector3(0, pos[0], pos[1])));
-    rb.setLinearVelocity(btVector3(0, vel[0], vel[1]));
-    rb.setAngularVelocity(btVector3(vel[2], vel[3], vel[4]));
+    bodies[b]->setCenterOfMassTransform(btTransform(basis, nominal[b] + btVector3(0, pos[0], pos[1])));
+    set_body_velocity(b, v);
+  }
+
+  void set_body_velocity(size_t b, const Eigen::VectorXd& v) {
+    const Body& body = model.train.bodies[b];
+    double vel[5] = {0, 0, 0, 0, 0};
+    for (int s = 0; s < vehicle::kSlots; ++s)
+      if (body.dof[s] >= 0) vel[s] = v[body.dof[s]];
+    bodies[b]->setLinearVelocity(btVector3(0, vel[0], vel[1]));
+    bodies[b]->setAngularVelocity(btVector3(vel[2], vel[3], vel[4]));
   }
 
   /// Velocity of a point fixed on a body (world).
@@ -597,6 +602,27 @@ struct BulletEngine::Impl {
     prepared = true;
   }
 
+  /// prepare() for a step from `state`, at the velocity of the step's start.
+  /// Bullet's step is semi-implicit Euler, v₁ = v₀ + dt·a(x₀, v₀) and
+  /// x₁ = x₀ + dt·v₁: read as leapfrog, the velocity it carries is that of the
+  /// middle of the last step, so the positions are second order but forces
+  /// that depend on the velocity (creep, dampers, the contact's damping) lag
+  /// by dt/2, a first-order error. They are evaluated at v + a·dt/2 instead,
+  /// a the last step's acceleration (zero at the start, from rest). Measured:
+  /// this lag was most of the difference to the modal solver, and its part
+  /// that stayed at Δt = 1e-5 s (docs/validation.md G). The modes' q̇ is the
+  /// exact integration's, not shifted.
+  void prepare_step(double time, State& state, Scratch& scratch) {
+    const int n = model.train.dof_count;
+    const double dt = model.solver.time_step;
+    carried_velocity = state.velocity.head(n);
+    state.velocity.head(n) += 0.5 * dt * state.acceleration.head(n);
+    for (size_t b = 0; b < bodies.size(); ++b) set_body_velocity(b, state.velocity);
+    prepare(time, state, scratch);
+    state.velocity.head(n) = carried_velocity;
+    for (size_t b = 0; b < bodies.size(); ++b) set_body_velocity(b, state.velocity);
+  }
+
   bool modes_changed(const State& state) const {
     for (size_t w = 0; w < prepared_modes.size(); ++w)
       if (prepared_modes[w] != state.wheels[w].mode) return true;
@@ -622,6 +648,51 @@ struct BulletEngine::Impl {
     }
   }
 
+  /// Small-angle kinematics linearise the bodies' rotation as the modal
+  /// solver does (its mass matrix is constant): a torque τ turns a body at
+  /// I⁻¹·τ, I the principal inertia along the track axes, without the
+  /// gyroscopic term ω × I·ω (rigid body flags 0). Bullet turns a torque into
+  /// I_w⁻¹·τ with I_w = R·I·Rᵀ of the rotated body, so it is handed
+  /// I_w·I⁻¹·τ. Why: a car body yawed by ψ and rolling at φ̈ otherwise
+  /// pitches under ψ·(I_yy − I_xx)·φ̈, a term of the order of the angles' product
+  /// that the modal model leaves out, and the difference then shows in the
+  /// bogies' pitch and bounce (docs/validation.md G). Not for the rows' impulses:
+  /// they act on wheelsets, whose roll–yaw inertia is symmetric (I_xx = I_zz).
+  void linearise_torques() {
+    for (size_t b = 0; b < bodies.size(); ++b) {
+      const Body& body = model.train.bodies[b];
+      btRigidBody& rb = *bodies[b];
+      btVector3 torque = rb.getTotalTorque();
+      if (body.kind == vehicle::BodyKind::Wheelset) torque.setY(0.0);  // spin prescribed
+      const btVector3 principal(body.ixx, body.iyy, body.izz);
+      const btMatrix3x3& R = rb.getWorldTransform().getBasis();
+      const btVector3 turn = R.transpose() * (torque / principal);  // Rᵀ·I⁻¹·τ
+      const btVector3 handed = R * (principal * turn);               // R·I·Rᵀ·I⁻¹·τ
+      rb.applyTorque(handed - rb.getTotalTorque());
+    }
+  }
+
+  /// Small-angle: the angles advance by ω·dt from the state's, ω the rates of
+  /// the generalised angles as in the modal solver (Bullet's own step of the
+  /// orientation differs at the order of the angles' products: with Z-Y-X
+  /// angles a yawed body's pitch rate is ω_y − ψ·φ̇). A wheelset's pitch stays
+  /// zero (its spin is prescribed).
+  void integrate_angles(const State& before, double dt) {
+    for (size_t b = 0; b < bodies.size(); ++b) {
+      const Body& body = model.train.bodies[b];
+      btRigidBody& rb = *bodies[b];
+      btVector3 w = rb.getAngularVelocity();
+      if (body.kind == vehicle::BodyKind::Wheelset) w.setY(0.0);
+      double angle[3] = {0, 0, 0};
+      for (int a = 0; a < 3; ++a)
+        if (body.dof[kRoll + a] >= 0) angle[a] = before.position[body.dof[kRoll + a]] + w[a] * dt;
+      btMatrix3x3 basis;
+      basis.setEulerZYX(angle[0], angle[1], angle[2]);
+      rb.setCenterOfMassTransform(btTransform(basis, rb.getCenterOfMassPosition()));
+      rb.setAngularVelocity(w);
+    }
+  }
+
   void read_state(State& state) const {
     for (size_t b = 0; b < bodies.size(); ++b) read_body(b, state.position, state.velocity);
   }
@@ -636,6 +707,7 @@ BulletEngine::BulletEngine(const Model& model) : impl_(std::make_unique<Impl>(mo
   info.m_damping = 1.0;  // the soft-row mapping assumes Bullet's full velocity error
   info.m_leastSquaresResidualThreshold = 0.0;
   info.m_solverMode &= ~SOLVER_RANDMIZE_ORDER;  // deterministic
+  m.small_angle = model.solver.bullet_kinematics != "large-rotation";
   m.collisions = model.solver.bullet_collisions == "meshes";
   m.hulls.resize(train.bodies.size());
   if (m.collisions) {
@@ -668,6 +740,7 @@ BulletEngine::BulletEngine(const Model& model) : impl_(std::make_unique<Impl>(mo
     rb->setActivationState(DISABLE_DEACTIVATION);
     rb->setLinearFactor(btVector3(0, 1, 1));  // forward motion prescribed
     if (body.kind == vehicle::BodyKind::Wheelset) rb->setAngularFactor(btVector3(1, 0, 1));  // spin prescribed
+    if (m.small_angle) rb->setFlags(0);  // no gyroscopic term (linearise_torques)
     rb->setUserIndex(static_cast<int>(b));
     if (m.hulls[b]) {
       rb->setFriction(1.0);  // the pair's friction is the structure's μ (Bullet multiplies the two)
@@ -727,8 +800,8 @@ BulletEngine::BulletEngine(const Model& model) : impl_(std::make_unique<Impl>(mo
   m.prepared_modes.assign(train.wheels.size(), solver::WheelMode::OnRail);
   m.tangents.assign(train.wheels.size(), Impl::Tangent{});
   m.generalised_load = Eigen::VectorXd::Zero(model.dof_count());
-  m.small_angle = model.solver.bullet_kinematics != "large-rotation";
   m.previous_velocity = Eigen::VectorXd::Zero(model.dof_count());
+  m.carried_velocity = Eigen::VectorXd::Zero(train.dof_count);
   m.feedback.resize(train.wheels.size());
   m.clear_feedback();
   for (size_t w = 0; w < train.wheels.size(); ++w) {
@@ -810,15 +883,17 @@ solver::StepReport BulletEngine::step(State& state, Scratch& scratch) {
     m.started = true;
     m.prepared = false;
   }
-  if (!m.prepared || m.modes_changed(state)) m.prepare(state.time, state, scratch);
+  if (!m.prepared || m.modes_changed(state)) m.prepare_step(state.time, state, scratch);
   m.previous_velocity = state.velocity;
   m.clear_feedback();
   if (m.collisions) m.place_structure(state.time);
+  if (m.small_angle) m.linearise_torques();
   m.world.stepSimulation(dt, 0);  // one internal step of exactly dt
   m.record_collisions(scratch);
   m.prepared = false;
   if (m.flexible) m.advance_modes(state.time, state, scratch);
-  m.project_wheelsets();
+  if (m.small_angle) m.integrate_angles(state, dt);
+  else m.project_wheelsets();
   state.time += dt;
   m.read_state(state);
   state.acceleration = (state.velocity - m.previous_velocity) / dt;
@@ -828,7 +903,7 @@ solver::StepReport BulletEngine::step(State& state, Scratch& scratch) {
   report.finite = state.position.allFinite() && state.velocity.allFinite();
   report.converged = report.finite;
   if (report.finite) {
-    m.prepare(state.time, state, scratch);
+    m.prepare_step(state.time, state, scratch);
     if (m.flexible) {
       m.modal_acceleration(state);
       // The springs' trial states at the new modal coordinates (in prepare)

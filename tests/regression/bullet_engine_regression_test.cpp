@@ -103,6 +103,63 @@ TEST(BulletEngineRegression, PaperExcitationAgreesWithTheModalSolverUntilDerailm
   std::filesystem::remove_all(dir);
 }
 
+// The low-amplitude scene over its whole 8 s (docs/validation.md G): from
+// 2.1 s on the wheelsets run flange to flange (the default car hunts at
+// 300 km/h once disturbed), so it is the hardest of the listed scenes for the
+// two integrators. Bounds as above; the first flange contact within 1 ms.
+// Bullet's velocity-dependent forces taken at the step's start velocity
+// (v + a·dt/2) brought its vertical NRMS here from 7.0 % to 1.4 %.
+TEST(BulletEngineRegression, LowAmplitudeAgreesWithTheModalSolver) {
+  const auto dir = std::filesystem::temp_directory_path() / "quakerail-compare-low";
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(run("compare " + kSource + "/scenes/low-amplitude.xml --quiet --out " + dir.string()), 0);
+  const auto cmp = nlohmann::json::parse(read_all(dir / "compare.json"));
+  EXPECT_TRUE(cmp["first_derailment_s"]["modal"].is_null());
+  EXPECT_TRUE(cmp["first_derailment_s"]["bullet"].is_null());
+  const double lateral = cmp["worst_nrms"]["lateral"].get<double>(), vertical = cmp["worst_nrms"]["vertical"].get<double>();
+  EXPECT_GE(lateral, 0.0);
+  EXPECT_LT(lateral, 0.02);
+  EXPECT_GE(vertical, 0.0);
+  EXPECT_LT(vertical, 0.02);
+  bool flange = false;
+  for (const auto& e : cmp["first_events"])
+    if (e["kind"] == "flange-contact") {
+      flange = true;
+      ASSERT_TRUE(e["difference_s"].is_number());
+      EXPECT_LT(std::abs(e["difference_s"].get<double>()), 1e-3);
+    }
+  EXPECT_TRUE(flange);
+  std::printf("low amplitude, 8 s: worst NRMS lateral %.4f, vertical %.4f\n", lateral, vertical);
+  std::filesystem::remove_all(dir);
+}
+
+// Both solvers integrate one model: at a small step their difference falls
+// with the step. The bogies' pitch and bounce are the test: the car body's
+// rotational inertia coupled by its yaw and roll (ψ·(I_yy − I_xx)·φ̈, which
+// the modal model leaves out and Bullet's rotated inertia has) kept them
+// 4.4 % and 1.1 % NRMS apart at every step before the small-angle kinematics
+// linearised Bullet's rotations (BulletEngine::Impl::linearise_torques).
+// Measured at Δt = 5e-5 s, 2 s: 0.04 % and 0.05 %.
+TEST(BulletEngineRegression, BothSolversIntegrateTheSameRotations) {
+  const auto dir = std::filesystem::temp_directory_path() / "quakerail-compare-rotations";
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(run("compare " + kSource + "/scenes/low-amplitude.xml --quiet --out " + dir.string() +
+                " --set solver.duration=2s --set solver.time-step=5e-5s"),
+            0);
+  const auto cmp = nlohmann::json::parse(read_all(dir / "compare.json"));
+  int checked = 0;
+  for (const auto& c : cmp["channels"]) {
+    const std::string name = c["channel"];
+    if (name.rfind("car1.bogie", 0) != 0 || (name.find(".pitch") == std::string::npos && name.find(".z") == std::string::npos))
+      continue;
+    ASSERT_TRUE(c["nrms"].is_number()) << name;
+    EXPECT_LT(c["nrms"].get<double>(), 0.005) << name;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 4);  // two bogies, pitch and bounce
+  std::filesystem::remove_all(dir);
+}
+
 TEST(BulletEngineRegression, UnknownSolverIsBadInput) {
   EXPECT_EQ(run("run " + kSource + "/scenes/undisturbed.xml --solver rigid --quiet"), 2);
   EXPECT_EQ(run("check " + kSource + "/scenes/undisturbed.xml --set solver.method=rigid"), 2);
