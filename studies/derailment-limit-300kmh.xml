@@ -10,6 +10,8 @@
 <study name="derailment-limit-300kmh"
        description="Critical lateral sine amplitude (5 waves) against frequency, default car, 300 km/h, rigid structure">
   <scene file="../scenes/paper-excitation-stiff.xml"/>
+  <!-- The diagram in docs/validation.md was computed with the modal solver. -->
+  <set path="solver.method" value="modal"/>
   <set path="train.speed" value="300 km/h"/>
   <set path="excitation.lateral.sine.waves" value="5"/>
   <!-- Longest run: 5 waves at 0.3 Hz (16.7 s) + 3 s. -->

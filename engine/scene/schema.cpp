@@ -633,7 +633,7 @@ std::vector<ElementSpec> build_schema() {
   // --- solver and output ---------------------------------------------------
   s.push_back({"solver",
                "Time integration.",
-               {choice("method", "modal|bullet", "modal",
+               {choice("method", "modal|bullet", "bullet",
                        "Solver: modal (the paper's formulation: Newmark-β with iteration) or bullet (rigid bodies "
                        "in Bullet with the same force laws; a flexible structure's modes advanced beside them)."),
                 choice("bullet-kinematics", "small-angle|large-rotation", "small-angle",

@@ -46,7 +46,7 @@ struct TrackModel {
 };
 
 struct SolverSettings {
-  std::string method = "modal";
+  std::string method = "bullet";
   /// Bullet engine: forces through the modal solver's small-angle rows and
   /// lever arms, or on the rotated attachment points (large rotations, with the
   /// preloads' geometric stiffness).

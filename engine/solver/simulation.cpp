@@ -500,7 +500,7 @@ RunResult Simulation::run(const std::function<void(double)>& progress, double un
     if (report.subdivisions > 0) ++state_.subdivided_steps;
     if (!report.converged || !state_.position.allFinite() || !state_.velocity.allFinite()) {
       result.status = RunStatus::Failed;
-      result.failure_time = state_.time;
+      result.failure_time = last_good_.time;  // the start of the step that failed, with either engine
       // Name the body whose motion went wrong first.
       std::string place = report.worst_dof >= 0 ? model_.dof_name(report.worst_dof) : "the train";
       // A non-finite acceleration at the start of the step: the forces there were not finite.
@@ -517,7 +517,7 @@ RunResult Simulation::run(const std::function<void(double)>& progress, double un
                                           std::to_string(model_.solver.max_iterations) + " iterations after " +
                                           std::to_string(model_.solver.max_subdivisions) + " subdivisions of the step";
       result.failure_place = place;
-      result.message = SimulationError(state_.time, place, cause).what();
+      result.message = SimulationError(last_good_.time, place, cause).what();
       state_ = last_good_;  // not the failed iterate (nor half of a subdivided step)
       break;
     }

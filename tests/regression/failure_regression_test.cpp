@@ -23,9 +23,10 @@ const std::string kSource = QUAKERAIL_SOURCE_DIR;
 TEST(FailureRegression, NonConvergenceStopsWithTimePlaceCauseAndKeepsResults) {
   const auto dir = std::filesystem::temp_directory_path() / "quakerail-failure-regression";
   std::filesystem::remove_all(dir);
-  // Two iterations and no subdivision cannot follow the first flange impact.
+  // Two iterations and no subdivision cannot follow the first flange impact
+  // (the modal solver's Newmark iteration; the Bullet engine does not iterate).
   const std::string command = std::string(QUAKERAIL_BINARY) + " run " + kSource +
-                              "/scenes/paper-excitation-stiff.xml --quiet --out " + dir.string() +
+                              "/scenes/paper-excitation-stiff.xml --solver modal --quiet --out " + dir.string() +
                               " --set solver.max-iterations=2 --set solver.max-subdivisions=0"
                               " --set solver.duration=1s 2>&1";
   std::string output;

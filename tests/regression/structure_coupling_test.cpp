@@ -94,13 +94,16 @@ TEST(StructureCoupling, SlowCrossingMatchesTheStaticInfluenceLine) {
 
 // The no-mode limit: a girder 1e12 times stiffer than the C4 beam (static deflection under the car ~1e-10 m; the difference falls as 1/E: 15 % of the wheel forces at 1e6, 0.2 % at 1e9), long enough to
 // carry the car for the whole run, gives the rigid structure's response under a
-// lateral sine (the rails then move with the ground).
+// lateral sine (the rails then move with the ground). The modal solver's
+// coupled iteration; the Bullet engine's partitioned step differs from its
+// own rigid run by 1.6e-6 m (wheelset y) and 0.42 % of the wheels' peak forces
+// at the flange impacts (docs/validation.md G).
 TEST(StructureCoupling, StiffStructureIsTheRigidLimit) {
   const std::string common = R"(
   <train speed="300 km/h" start="20 m"><car/></train>
   <track/>
   <excitation><lateral><sine frequency="1 Hz" amplitude="2 m/s^2" waves="1"/></lateral></excitation>
-  <solver duration="1 s"/>
+  <solver method="modal" duration="1 s"/>
   <output rate="1000 Hz" channels="bodies wheels"/>
 )";
   const auto rigid_model = compile_text(common + "<structure kind=\"rigid\"/>\n");
