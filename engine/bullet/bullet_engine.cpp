@@ -1,5 +1,6 @@
 #include "bullet/bullet_engine.hpp"
 
+#include <LinearMath/btAabbUtil2.h>
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
@@ -100,6 +101,52 @@ std::string mesh_directory() {
   return env && *env ? env : QUAKERAIL_MESH_DIR;
 }
 
+// What Bullet keeps of the collisions from one step to the next must follow
+// from the bodies' poses and the manifolds' points (what a checkpoint can
+// hold), not from the broadphase's history (its enlarged AABBs, the order it
+// found pairs in):
+//  - a pair whose exact AABBs (each grown by Bullet's 2 cm contact threshold)
+//    are apart keeps no manifold: its points, more than 4 cm apart, would act
+//    only for an approach of 4 cm in one step (400 m/s at Δt = 10⁻⁴ s);
+//  - the manifolds are solved and summed in a fixed order: by train body, then
+//    by structure copy (one manifold per pair).
+// Train bodies carry their index (≥ 0) as user index; structure copies carry
+// −1 − mesh, and their place in structure_copies as user index 2.
+std::uint64_t manifold_key(const btPersistentManifold* m) {
+  const btCollisionObject* a = m->getBody0();
+  const btCollisionObject* b = m->getBody1();
+  if (a->getUserIndex() < 0) std::swap(a, b);
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a->getUserIndex())) << 32) |
+         static_cast<std::uint32_t>(b->getUserIndex2());
+}
+
+bool manifold_before(const btPersistentManifold* a, const btPersistentManifold* b) {
+  return manifold_key(a) < manifold_key(b);
+}
+
+void near_callback(btBroadphasePair& pair, btCollisionDispatcher& dispatcher, const btDispatcherInfo& info) {
+  const btBroadphaseProxy& a = *pair.m_pProxy0;
+  const btBroadphaseProxy& b = *pair.m_pProxy1;
+  if (TestAabbAgainstAabb2(a.m_aabbMin, a.m_aabbMax, b.m_aabbMin, b.m_aabbMax)) {
+    btCollisionDispatcher::defaultNearCallback(pair, dispatcher, info);
+  } else if (pair.m_algorithm) {  // as btOverlappingPairCache::cleanOverlappingPair (pooled, no malloc)
+    pair.m_algorithm->~btCollisionAlgorithm();
+    dispatcher.freeCollisionAlgorithm(pair.m_algorithm);
+    pair.m_algorithm = nullptr;
+  }
+}
+
+class OrderedContactSolver final : public SoftRowSolver {
+ public:
+  btScalar solveGroup(btCollisionObject** bodies, int body_count, btPersistentManifold** manifolds,
+                      int manifold_count, btTypedConstraint** constraints, int constraint_count,
+                      const btContactSolverInfo& info, btIDebugDraw* draw, btDispatcher* dispatcher) override {
+    std::sort(manifolds, manifolds + manifold_count, manifold_before);  // in place: no allocation
+    return SoftRowSolver::solveGroup(bodies, body_count, manifolds, manifold_count, constraints, constraint_count,
+                                     info, draw, dispatcher);
+  }
+};
+
 }  // namespace
 
 struct BulletEngine::Impl {
@@ -107,7 +154,7 @@ struct BulletEngine::Impl {
   btDefaultCollisionConfiguration collision_configuration;
   btCollisionDispatcher dispatcher{&collision_configuration};
   btDbvtBroadphase broadphase;
-  SoftRowSolver solver;
+  OrderedContactSolver solver;
   btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &collision_configuration};
   btEmptyShape shape;  // contact comes from the laws, not from collision detection
   std::vector<std::unique_ptr<btRigidBody>> bodies;
@@ -158,6 +205,7 @@ struct BulletEngine::Impl {
   std::vector<int> copies_per_mesh;
   std::vector<double> mesh_x_min, mesh_x_max;
   double train_x_min = 1e300, train_x_max = -1e300;  // world x the train's hulls can reach (with a margin)
+  std::vector<const btPersistentManifold*> ordered_manifolds;  // record_collisions' scratch (reserved)
 
   /// Places the structure's meshes for the world at `time`. The world is the
   /// ground frame carried along the track at V: a point at track position x
@@ -203,8 +251,10 @@ struct BulletEngine::Impl {
     std::vector<double>& best = best_force;
     best.assign(bodies.size(), 0.0);
     btCollisionDispatcher& d = dispatcher;
-    for (int i = 0; i < d.getNumManifolds(); ++i) {
-      const btPersistentManifold* manifold = d.getManifoldByIndexInternal(i);
+    ordered_manifolds.clear();
+    for (int i = 0; i < d.getNumManifolds(); ++i) ordered_manifolds.push_back(d.getManifoldByIndexInternal(i));
+    std::sort(ordered_manifolds.begin(), ordered_manifolds.end(), manifold_before);  // sums in a fixed order
+    for (const btPersistentManifold* manifold : ordered_manifolds) {
       const btCollisionObject* a = manifold->getBody0();
       const btCollisionObject* b = manifold->getBody1();
       // Train bodies carry their index (≥ 0), structure copies −1 − mesh.
@@ -709,6 +759,7 @@ BulletEngine::BulletEngine(const Model& model) : impl_(std::make_unique<Impl>(mo
         rb->setCollisionFlags(rb->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
         rb->setActivationState(DISABLE_DEACTIVATION);
         rb->setUserIndex(-1 - static_cast<int>(j));
+        rb->setUserIndex2(static_cast<int>(m.structure_copies.size()));
         rb->setFriction(mesh.friction);
         rb->setRestitution(kCollisionRestitution);
         m.world.addRigidBody(rb.get(), kStructureGroup, kTrainGroup);
@@ -718,6 +769,10 @@ BulletEngine::BulletEngine(const Model& model) : impl_(std::make_unique<Impl>(mo
       m.structure_shapes.push_back(std::move(shape));
     }
     m.place_structure(0.0);
+    m.dispatcher.setNearCallback(near_callback);
+    size_t hull_bodies = 0;
+    for (const auto& h : m.hulls) hull_bodies += h ? 1 : 0;
+    m.ordered_manifolds.reserve(hull_bodies * m.structure_copies.size());  // at most one per pair
   }
   for (const vehicle::Wheel& wheel : train.wheels) {
     auto c = std::make_unique<WheelRailConstraint>(*m.bodies[wheel.body]);
