@@ -249,9 +249,6 @@ int main(int argc, char** argv) {
     info.solver = model.solver.method;
 
     const bool checkpointing = checkpoint.arguments.checkpoint_every > 0.0 || !resume_dir.empty();
-    if (checkpointing && model.solver.method != "modal")
-      throw quakerail::InputError({}, "--checkpoint-every/--resume: expected the modal solver (the rigid-body "
-                                      "engine's own state is not saved), found '" + model.solver.method + "'");
     quakerail::solver::Simulation simulation(model);
     ProgressBar bar(quiet);
     if (!resume_dir.empty()) {

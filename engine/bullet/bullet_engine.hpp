@@ -44,6 +44,15 @@ class BulletEngine final : public solver::StepEngine {
   ~BulletEngine() override;
   void start(solver::State& state, solver::Scratch& scratch) override;
   solver::StepReport step(solver::State& state, solver::Scratch& scratch) override;
+  /// The bodies' poses and velocities as Bullet holds them (not the State's
+  /// Euler angles), the inputs of the last step's closing force evaluation
+  /// (tangent cache, prepared wheel modes, springs before their commit) and,
+  /// with mesh collisions, every contact manifold's points with their
+  /// impulses: a restored engine continues bit for bit. A run that failed
+  /// (its bodies past the saved last good state) saves none of it: resumed,
+  /// its bodies start from the State.
+  void save(solver::CheckpointWriter& out, const solver::State& state) const override;
+  void restore(solver::CheckpointReader& in, const solver::State& state, solver::Scratch& scratch) override;
   /// The generalised force the engine applies at a state (x, v in the modal
   /// solver's coordinates): forces and torques on the bodies plus the wheel
   /// rows' forces at the start of the step, per DOF (force at the CG, moments

@@ -18,6 +18,7 @@
 
 #include "common/error.hpp"
 #include "output/time_history.hpp"
+#include "solver/checkpoint_io.hpp"
 #include "solver/simulation.hpp"
 
 namespace quakerail::solver {
@@ -25,7 +26,9 @@ namespace quakerail::solver {
 namespace {
 
 constexpr char kMagic[8] = {'Q', 'R', 'A', 'I', 'L', 'C', 'K', 'P'};
-constexpr std::uint32_t kVersion = 1;
+// 2: the solver named in the payload, the Bullet engine's own state, the
+// mesh collisions' event records.
+constexpr std::uint32_t kVersion = 2;
 constexpr std::uint32_t kByteOrder = 0x01020304;  // read back differently on another byte order
 
 std::uint64_t fnv1a(const char* data, std::size_t size, std::uint64_t h = 1469598103934665603ull) {
@@ -36,81 +39,8 @@ std::uint64_t fnv1a(const char* data, std::size_t size, std::uint64_t h = 146959
   return h;
 }
 
-class Writer {
- public:
-  explicit Writer(std::string& out) : out_(out) {}
-  template <class T>
-  void pod(const T& v) {
-    static_assert(std::is_trivially_copyable_v<T>);
-    out_.append(reinterpret_cast<const char*>(&v), sizeof(T));
-  }
-  void size(std::size_t n) { pod(static_cast<std::uint64_t>(n)); }
-  void str(const std::string& s) {
-    size(s.size());
-    out_.append(s);
-  }
-  void doubles(const double* v, std::size_t n) {
-    size(n);
-    out_.append(reinterpret_cast<const char*>(v), n * sizeof(double));
-  }
-  void vec(const Eigen::VectorXd& v) { doubles(v.data(), static_cast<std::size_t>(v.size())); }
-
- private:
-  std::string& out_;
-};
-
-class Reader {
- public:
-  Reader(const std::string& data, std::size_t at, std::string path) : data_(data), at_(at), path_(std::move(path)) {}
-  [[noreturn]] void damaged(const std::string& what) const {
-    throw InputError({path_, 0}, "checkpoint: expected " + what + " at byte " + std::to_string(at_) +
-                                     ", found a damaged or truncated file");
-  }
-  template <class T>
-  T pod(const char* what) {
-    static_assert(std::is_trivially_copyable_v<T>);
-    if (data_.size() - at_ < sizeof(T)) damaged(what);
-    T v;
-    std::memcpy(&v, data_.data() + at_, sizeof(T));
-    at_ += sizeof(T);
-    return v;
-  }
-  std::size_t size(const char* what, std::size_t element_size) {
-    const auto n = pod<std::uint64_t>(what);
-    if (element_size > 0 && n > (data_.size() - at_) / element_size) damaged(what);
-    return static_cast<std::size_t>(n);
-  }
-  std::string str(const char* what) {
-    const std::size_t n = size(what, 1);
-    std::string s = data_.substr(at_, n);
-    at_ += n;
-    return s;
-  }
-  /// A vector of `expected` doubles (its stored size must match: `name` says which).
-  void doubles(double* out, std::size_t expected, const std::string& name) {
-    const std::size_t n = size(name.c_str(), sizeof(double));
-    if (n != expected)
-      throw InputError({path_, 0}, "checkpoint: " + name + " has " + std::to_string(n) + " entries, the model " +
-                                       std::to_string(expected) +
-                                       ": the scene (or the program) changed since the checkpoint was written");
-    std::memcpy(out, data_.data() + at_, n * sizeof(double));
-    at_ += n * sizeof(double);
-  }
-  /// The next `bytes` bytes (the caller has checked they are there).
-  const char* take(std::size_t bytes) {
-    const char* p = data_.data() + at_;
-    at_ += bytes;
-    return p;
-  }
-  void vec(Eigen::VectorXd& v, const std::string& name) { doubles(v.data(), static_cast<std::size_t>(v.size()), name); }
-  std::size_t at() const { return at_; }
-  const std::string& path() const { return path_; }
-
- private:
-  const std::string& data_;
-  std::size_t at_;
-  std::string path_;
-};
+using Writer = CheckpointWriter;
+using Reader = CheckpointReader;
 
 void write_info(Writer& w, const CheckpointInfo& info) {
   w.str(info.arguments.scene_path);
@@ -179,13 +109,11 @@ void maybe_stall(std::FILE* f, const std::string& data, std::size_t& written) {
 
 }  // namespace
 
-/// The parts of Simulation and NewmarkIntegrator that a checkpoint holds.
+/// The parts of Simulation, NewmarkIntegrator and the StepEngine that a checkpoint holds.
 struct CheckpointAccess {
   static void write(Writer& w, const Simulation& sim) {
-    // The rigid-body engine keeps its own world beside State: not saved here.
-    if (sim.model().solver.method != "modal")
-      throw std::logic_error("checkpoint: only the modal solver's state can be saved, not '" +
-                             sim.model().solver.method + "'");
+    // The solver first: another solver's state would be misread, not refused.
+    w.str(sim.model().solver.method);
     const State& s = sim.state_;
     w.pod(s.time);
     w.vec(s.position);
@@ -237,13 +165,20 @@ struct CheckpointAccess {
     w.pod(static_cast<std::int64_t>(n.jacobian_evaluations_));
     w.size(static_cast<std::size_t>(n.jacobian_.rows()));
     w.doubles(n.jacobian_.data(), static_cast<std::size_t>(n.jacobian_.size()));
+    // Mesh collisions in progress (their peaks and the next sample's maxima).
+    w.size(sim.collision_records_.size());
+    for (const auto& c : sim.collision_records_) w.pod(c);
+    // What the rigid-body engine carries between steps (its bodies' poses, caches, contacts).
+    if (sim.engine_) sim.engine_->save(w, s);
   }
 
   static void read(Reader& r, Simulation& sim) {
-    if (sim.model().solver.method != "modal")
-      throw std::logic_error("checkpoint: only the modal solver's state can be restored, not '" +
-                             sim.model().solver.method + "'");
     if (sim.state_.steps != 0) throw PhaseError("restore_checkpoint: the simulation has already been run");
+    const std::string method = r.str("the solver name");
+    if (method != sim.model().solver.method)
+      throw InputError({r.path(), 0}, "checkpoint: written by the '" + method + "' solver, expected the '" +
+                                          sim.model().solver.method + "' solver of this run (resume with the "
+                                          "solver that wrote it)");
     State& s = sim.state_;
     s.time = r.pod<double>("the time");
     r.vec(s.position, "the position vector");
@@ -331,6 +266,11 @@ struct CheckpointAccess {
     n.jacobian_level_ = level;
     n.jacobian_evaluations_ = evaluations;
     if (level >= 0) n.refactor_jacobian();
+
+    using Collision = Simulation::CollisionRecord;
+    r.expect_count("collision records", sim.collision_records_.size());
+    for (Collision& c : sim.collision_records_) c = r.pod<Collision>("a collision record");
+    if (sim.engine_) sim.engine_->restore(r, sim.state_, sim.scratch_);
   }
 };
 

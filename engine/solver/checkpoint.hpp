@@ -2,7 +2,8 @@
 // Checkpoint and restart (`quakerail run --checkpoint-every`, `--resume`): the
 // State and what the time loop keeps beside it — events, the history recorded
 // so far, the car body – structure contact monitor, the integrator's
-// modified-Newton Jacobian — in one binary file, written to a temporary name
+// modified-Newton Jacobian, the rigid-body engine's own state
+// (StepEngine::save) — in one binary file, written to a temporary name
 // and renamed, so a reader finds the previous checkpoint or the new one, never
 // half of one. Vectors are stored with their sizes and checked against the
 // model on restore (a changed scene is an error, not a silent misfit).
@@ -39,8 +40,7 @@ std::uint64_t file_digest(const std::string& path);
 /// Writes the simulation's current state to `path` atomically (temporary file
 /// beside it, flushed to disk, renamed). `buffer` is reused between calls so
 /// that repeated checkpoints do not allocate once it has grown. Throws
-/// std::runtime_error when the file cannot be written, std::logic_error for a
-/// simulation whose solver keeps state outside State (the rigid-body engine).
+/// std::runtime_error when the file cannot be written.
 void write_checkpoint(const std::string& path, const Simulation& simulation, const CheckpointInfo& info,
                       std::string& buffer);
 
@@ -49,8 +49,9 @@ void write_checkpoint(const std::string& path, const Simulation& simulation, con
 CheckpointInfo read_checkpoint_info(const std::string& path);
 
 /// Restores `simulation` (freshly built from the checkpoint's scene, not yet
-/// run) to the saved state. Throws InputError when the file is damaged or its
-/// sizes or channels differ from the model's (the scene or the program changed).
+/// run) to the saved state. Throws InputError when the file is damaged, was
+/// written by another solver, or its sizes or channels differ from the
+/// model's (the scene or the program changed).
 void restore_checkpoint(const std::string& path, Simulation& simulation);
 
 /// The checkpoint file of a run directory.

@@ -102,7 +102,7 @@ class Simulation {
     double peak_force = 0.0, peak_time = 0.0;
     double sample_force = 0.0, sample_penetration = 0.0;  ///< largest since the last recorded sample
   };
-  std::vector<CollisionRecord> collision_records_;  ///< per body (not checkpointed: a resumed run starts free)
+  std::vector<CollisionRecord> collision_records_;  ///< per body
   /// The state before the step in progress: what a failed run keeps.
   State last_good_;
   /// J, ½·M·V² + M·g·h: the forward travel and a fall through the CG height (runaway-energy bound).

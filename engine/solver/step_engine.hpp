@@ -11,6 +11,9 @@
 
 namespace quakerail::solver {
 
+class CheckpointWriter;
+class CheckpointReader;
+
 class StepEngine {
  public:
   virtual ~StepEngine() = default;
@@ -22,6 +25,14 @@ class StepEngine {
   /// results at the new state. Commits the force laws' and the structure's
   /// springs' history.
   virtual StepReport step(State& state, Scratch& scratch) = 0;
+  /// Checkpoints (solver/checkpoint.cpp): writes what the engine carries from
+  /// one step to the next beyond `state` (taken between steps), so that an
+  /// engine restored from it continues as this one would.
+  virtual void save(CheckpointWriter& out, const State& state) const = 0;
+  /// Restores that into an engine built from the same model and not yet
+  /// started; `state` is already restored. Fills scratch as the last step
+  /// left it. Throws InputError when the saved engine does not fit the model.
+  virtual void restore(CheckpointReader& in, const State& state, Scratch& scratch) = 0;
 };
 
 /// The Bullet rigid-body engine (engine/bullet); throws InputError for scenes it cannot run.
