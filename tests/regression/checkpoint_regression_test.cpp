@@ -337,11 +337,16 @@ quakerail::solver::Model with_solver(const std::string& xml, const std::string& 
   return compile_text(text);
 }
 
-// Rigid ground, one car under the lateral sine: restored at 0.0703 s (mid
-// tangent refresh cycle) and at 0.1357 s, twice in a row.
+// Rigid ground, two cars under the lateral sine: restored at 0.0703 s (mid
+// tangent refresh cycle) and at 0.1357 s, twice in a row; with the
+// small-angle rows and with the rotated points of large rotations.
 TEST(CheckpointRegression, BulletRestoredSimulationContinuesBitIdentical) {
-  const auto model = with_solver(scene_with_cars(1), "method=\"bullet\"");
-  expect_resumed_runs_identical(model, {0.0703, 0.1357}, "bullet");
+  for (const char* kinematics : {"small-angle", "large-rotation"}) {
+    SCOPED_TRACE(kinematics);
+    const auto model =
+        with_solver(scene_with_cars(2), std::string("method=\"bullet\" bullet-kinematics=\"") + kinematics + "\"");
+    expect_resumed_runs_identical(model, {0.0703, 0.1357}, "bullet");
+  }
 }
 
 /// Closed boxes (outward faces), each from lo to hi (m, track frame about the car's centre at t = 0).
