@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "bullet/deforming_meshes.hpp"
 #include "bullet/soft_row.hpp"
 #include "common/error.hpp"
 #include "contact/post_derailment.hpp"
@@ -157,6 +158,7 @@ struct BulletEngine::Impl {
   std::vector<StructureCopy> structure_copies;
   std::vector<int> copies_per_mesh;
   std::vector<double> mesh_x_min, mesh_x_max;
+  std::unique_ptr<DeformingMeshes> deforming;  // the Γ of a flexible structure (null: none)
   double train_x_min = 1e300, train_x_max = -1e300;  // world x the train's hulls can reach (with a margin)
 
   /// Places the structure's meshes for the world at `time`. The world is the
@@ -188,6 +190,14 @@ struct BulletEngine::Impl {
       c.body->setLinearVelocity(btVector3(-V, 0, 0));
       c.body->setInterpolationLinearVelocity(btVector3(-V, 0, 0));
     }
+  }
+
+  /// The Γ of a flexible structure at the state's modal coordinates, over the
+  /// track positions the train's hulls can reach (train_x_min…max, 2 m margin,
+  /// in the world; a point at world x is at track x + car_start[0] + V·t).
+  void move_deforming_meshes(const State& state) {
+    const double shift = model.train.car_start[0] + model.train.speed * state.time;
+    deforming->move(state.position.tail(flexible->mode_count()), train_x_min + shift, train_x_max + shift);
   }
 
   /// After Bullet's step: per body the normal force of its collisions (Σ
@@ -688,13 +698,20 @@ BulletEngine::BulletEngine(const Model& model) : impl_(std::make_unique<Impl>(mo
     // car body reach little beyond its nominal extent along x.
     m.train_x_min -= 2.0;
     m.train_x_max += 2.0;
+    if (model.structure) m.deforming = std::make_unique<DeformingMeshes>(model, train.bodies.size());
     for (size_t j = 0; j < model.collision_meshes.size(); ++j) {
       const solver::CollisionMesh& mesh = model.collision_meshes[j];
-      auto triangles = std::make_unique<btTriangleMesh>(true, false);
-      for (const Eigen::Vector3i& t : mesh.mesh.triangles)
-        triangles->addTriangle(bt(mesh.mesh.vertices[t[0]]), bt(mesh.mesh.vertices[t[1]]),
-                               bt(mesh.mesh.vertices[t[2]]), false);
-      auto shape = std::make_unique<btBvhTriangleMeshShape>(triangles.get(), true);
+      std::unique_ptr<btTriangleMesh> triangles;
+      std::unique_ptr<btBvhTriangleMeshShape> shape;
+      btBvhTriangleMeshShape* copy_shape = m.deforming ? m.deforming->shape(static_cast<int>(j)) : nullptr;
+      if (!copy_shape) {  // else a Γ of a flexible structure, moved with the modes (deforming_meshes.hpp)
+        triangles = std::make_unique<btTriangleMesh>(true, false);
+        for (const Eigen::Vector3i& t : mesh.mesh.triangles)
+          triangles->addTriangle(bt(mesh.mesh.vertices[t[0]]), bt(mesh.mesh.vertices[t[1]]),
+                                 bt(mesh.mesh.vertices[t[2]]), false);
+        shape = std::make_unique<btBvhTriangleMeshShape>(triangles.get(), true);
+        copy_shape = shape.get();
+      }
       const Eigen::AlignedBox3d box = mesh.mesh.bounds();
       m.mesh_x_min.push_back(box.min().x());
       m.mesh_x_max.push_back(box.max().x());
@@ -704,7 +721,7 @@ BulletEngine::BulletEngine(const Model& model) : impl_(std::make_unique<Impl>(mo
                                          : 1;
       m.copies_per_mesh.push_back(copies);
       for (int k = 0; k < copies; ++k) {
-        btRigidBody::btRigidBodyConstructionInfo ci(0.0, nullptr, shape.get(), btVector3(0, 0, 0));
+        btRigidBody::btRigidBodyConstructionInfo ci(0.0, nullptr, copy_shape, btVector3(0, 0, 0));
         auto rb = std::make_unique<btRigidBody>(ci);
         rb->setCollisionFlags(rb->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
         rb->setActivationState(DISABLE_DEACTIVATION);
@@ -746,6 +763,8 @@ BulletEngine::BulletEngine(const Model& model) : impl_(std::make_unique<Impl>(mo
     m.structure_load = m.modal_load = m.load_start = m.load_end = Eigen::VectorXd::Zero(m.flexible->mode_count());
   }
 }
+
+const DeformingMeshes* BulletEngine::deforming_meshes() const { return impl_->deforming.get(); }
 
 BulletEngine::~BulletEngine() {
   Impl& m = *impl_;
@@ -814,8 +833,12 @@ solver::StepReport BulletEngine::step(State& state, Scratch& scratch) {
   m.previous_velocity = state.velocity;
   m.clear_feedback();
   if (m.collisions) m.place_structure(state.time);
+  if (m.deforming) m.move_deforming_meshes(state);
   m.world.stepSimulation(dt, 0);  // one internal step of exactly dt
   m.record_collisions(scratch);
+  // The blows on a flexible structure kick its modes at the start of the step,
+  // as the wheels' impulses do in advance_modes (unit modal masses).
+  if (m.deforming) m.deforming->add_impulses(m.dispatcher, state.velocity.tail(m.flexible->mode_count()));
   m.prepared = false;
   if (m.flexible) m.advance_modes(state.time, state, scratch);
   m.project_wheelsets();

@@ -29,7 +29,9 @@
 // hulls of the car body and bogie meshes against the meshes of a rigid
 // structure's contact surfaces, kinematic bodies carried past the train at −V
 // (bullet_engine.cpp place_structure, docs/model.md §7b); the impulses are
-// reported per body in Scratch::collision_force.
+// reported per body in Scratch::collision_force. On a flexible structure the
+// meshes are its Γ, moved with the modes, and the impulses load the modes
+// (bullet/deforming_meshes.hpp).
 // One internal step per time step, a fixed number of solver iterations:
 // deterministic.
 #include <memory>
@@ -37,6 +39,8 @@
 #include "solver/step_engine.hpp"
 
 namespace quakerail::bullet {
+
+class DeformingMeshes;
 
 class BulletEngine final : public solver::StepEngine {
  public:
@@ -52,6 +56,9 @@ class BulletEngine final : public solver::StepEngine {
   /// included). For checking that both solvers load the same state alike;
   /// sets the bodies to that state.
   void generalised_force(const solver::State& state, solver::Scratch& scratch, Eigen::VectorXd& out);
+  /// A flexible structure's contact surfaces as Bullet moves them (mesh
+  /// collisions on a modal structure); null otherwise.
+  const DeformingMeshes* deforming_meshes() const;
   /// Solver iterations per step (Bullet's Gauss–Seidel sweeps).
   static constexpr int kSolverIterations = 20;
 

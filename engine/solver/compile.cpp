@@ -226,6 +226,18 @@ Model compile(const scene::Node& scene) {
         k.mesh.source = file;
         m.collision_meshes.push_back(std::move(k));
       }
+  // A flexible structure: each Γ bound to it (Γ's triangles, not the whole
+  // mesh file: only Γ's vertices follow the nodes).
+  if (m.solver.bullet_collisions == "meshes" && m.solver.method == "bullet" && m.structure && m.body_contact)
+    for (size_t j = 0; j < m.body_contact->surfaces.size(); ++j) {
+      const auto& surface = m.body_contact->surfaces[j];
+      if (!surface.attachment) continue;
+      CollisionMesh k{surface.name, {}, 0.0, surface.law.friction, static_cast<int>(j)};
+      k.mesh.vertices = surface.geometry.vertices();
+      k.mesh.triangles = surface.geometry.triangles();
+      k.mesh.source = "contact surface '" + surface.name + "'";
+      m.collision_meshes.push_back(std::move(k));
+    }
   if (m.solver.duration / m.solver.time_step > 2e9)
     throw s.error("time-step", "duration / time-step is more than 2e9 steps");
 

@@ -52,7 +52,7 @@ struct SolverSettings {
   /// preloads' geometric stiffness).
   std::string bullet_kinematics = "small-angle";
   /// Bullet engine: "off", or "meshes" (collision shapes from the body meshes
-  /// against the rigid structure's contact-surface meshes, collision_meshes).
+  /// against the structure's contact-surface meshes, collision_meshes).
   std::string bullet_collisions = "off";
   double duration = 10.0;       ///< s
   double time_step = 1e-4;      ///< s
@@ -66,14 +66,17 @@ struct OutputSettings {
   bool bodies = true, wheels = true, ground = true, solver = true, structure = true;
 };
 
-/// A ground-fixed mesh the Bullet engine's body shapes collide with
-/// (<solver bullet-collisions="meshes">): the whole mesh of a rigid
-/// structure's <contact-surface> (track frame), once per distinct file and repeat.
+/// A mesh the Bullet engine's body shapes collide with (<solver
+/// bullet-collisions="meshes">), track frame: on a rigid structure the whole
+/// mesh of a <contact-surface>, fixed to the ground, once per distinct file and
+/// repeat; on a flexible one a contact surface's Γ, which moves with the modes
+/// through its binding to the structure (bullet/deforming_meshes.hpp).
 struct CollisionMesh {
   std::string name;  ///< the contact surfaces using it, joined by '+'
   geometry::TriangleMesh mesh;
   double repeat = 0.0;    ///< m: repeats along the rail with this period (0: once)
   double friction = 0.3;  ///< Coulomb μ: the first of its surfaces' contact-law friction
+  int surface = -1;       ///< flexible structure: its Γ in body_contact->surfaces; −1: a rigid mesh
 };
 
 struct Model {
@@ -89,7 +92,7 @@ struct Model {
   std::shared_ptr<const structure::FlexibleStructure> structure;
   SolverSettings solver;
   OutputSettings output;
-  /// Bullet collisions only (bullet-collisions="meshes", rigid structure); empty otherwise.
+  /// Bullet collisions only (bullet-collisions="meshes"); empty otherwise.
   std::vector<CollisionMesh> collision_meshes;
 
   int mode_count() const;
