@@ -108,7 +108,7 @@ struct BulletEngine::Impl {
   btDefaultCollisionConfiguration collision_configuration;
   btCollisionDispatcher dispatcher{&collision_configuration};
   btDbvtBroadphase broadphase;
-  SoftRowSolver solver;
+  CollisionRowSolver solver;
   btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &collision_configuration};
   btEmptyShape shape;  // contact comes from the laws, not from collision detection
   std::vector<std::unique_ptr<btRigidBody>> bodies;
@@ -192,12 +192,14 @@ struct BulletEngine::Impl {
     }
   }
 
-  /// The Γ of a flexible structure at the state's modal coordinates, over the
-  /// track positions the train's hulls can reach (train_x_min…max, 2 m margin,
+  /// The Γ of a flexible structure at the state's modal coordinates (and
+  /// rates, for the contact rows), over the track positions the train's hulls can reach (train_x_min…max, 2 m margin,
   /// in the world; a point at world x is at track x + car_start[0] + V·t).
   void move_deforming_meshes(const State& state) {
     const double shift = model.train.car_start[0] + model.train.speed * state.time;
-    deforming->move(state.position.tail(flexible->mode_count()), train_x_min + shift, train_x_max + shift);
+    const int modes = flexible->mode_count();
+    deforming->move(state.position.tail(modes), state.velocity.tail(modes), train_x_min + shift, train_x_max + shift,
+                    dispatcher);
   }
 
   /// After Bullet's step: per body the normal force of its collisions (Σ
@@ -699,6 +701,7 @@ BulletEngine::BulletEngine(const Model& model) : impl_(std::make_unique<Impl>(mo
     m.train_x_min -= 2.0;
     m.train_x_max += 2.0;
     if (model.structure) m.deforming = std::make_unique<DeformingMeshes>(model, train.bodies.size());
+    m.solver.meshes = m.deforming.get();
     for (size_t j = 0; j < model.collision_meshes.size(); ++j) {
       const solver::CollisionMesh& mesh = model.collision_meshes[j];
       std::unique_ptr<btTriangleMesh> triangles;
@@ -735,6 +738,7 @@ BulletEngine::BulletEngine(const Model& model) : impl_(std::make_unique<Impl>(mo
       m.structure_shapes.push_back(std::move(shape));
     }
     m.place_structure(0.0);
+    reserve_collision_pairs(m.world, m.dispatcher);
   }
   for (const vehicle::Wheel& wheel : train.wheels) {
     auto c = std::make_unique<WheelRailConstraint>(*m.bodies[wheel.body]);

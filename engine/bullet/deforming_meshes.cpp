@@ -68,7 +68,13 @@ DeformingMeshes::DeformingMeshes(const solver::Model& model, size_t train_bodies
     meshes_[j] = std::move(m);
   }
   // A convex–concave pair keeps one manifold of at most 4 points.
-  contacts_.reserve(4 * train_bodies * meshes_.size());
+  const size_t capacity = 4 * train_bodies * meshes_.size();
+  contacts_.reserve(capacity);
+  row_points_.reserve(capacity);
+  const int modes = model.mode_count();
+  q_rate_ = Eigen::VectorXd::Zero(modes);
+  row_shapes_ = Eigen::MatrixXd::Zero(modes, static_cast<Eigen::Index>(capacity));
+  mesh_sums_ = Eigen::MatrixXd::Zero(modes, static_cast<Eigen::Index>(meshes_.size()));
 }
 
 DeformingMeshes::~DeformingMeshes() = default;
@@ -77,8 +83,24 @@ btBvhTriangleMeshShape* DeformingMeshes::shape(int mesh) const {
   return meshes_[mesh] ? meshes_[mesh]->shape.get() : nullptr;
 }
 
-void DeformingMeshes::move(const Eigen::Ref<const Eigen::VectorXd>& q, double x_min, double x_max) {
+void DeformingMeshes::move(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& q_rate,
+                           double x_min, double x_max, btCollisionDispatcher& dispatcher) {
   ++stamp_;
+  q_rate_ = q_rate;
+  // The kept contact points: where they sit in their triangles before the move.
+  row_points_.clear();
+  for (int i = 0; i < dispatcher.getNumManifolds(); ++i) {
+    btPersistentManifold* manifold = dispatcher.getManifoldByIndexInternal(i);
+    bool structure_first;
+    const int mesh = mesh_of(*manifold, &structure_first);
+    if (mesh < 0) continue;
+    for (int p = 0; p < manifold->getNumContacts() && row_points_.size() < row_points_.capacity(); ++p) {
+      RowPoint r{&manifold->getContactPoint(p), mesh, structure_first};
+      Eigen::Vector3d point;
+      r.weights = locate(mesh, *r.point, structure_first, &r.triangle, &point);
+      row_points_.push_back(r);
+    }
+  }
   moved_from_ = x_min;
   moved_to_ = x_max;
   for (auto& pointer : meshes_) {
@@ -131,20 +153,114 @@ void DeformingMeshes::move(const Eigen::Ref<const Eigen::VectorXd>& q, double x_
       m.quantise_over(lo_all, hi_all);
     }
   }
+  for (const RowPoint& r : row_points_) {
+    const Mesh& m = *meshes_[r.mesh];
+    const Eigen::Vector3i& t = m.surface->geometry.triangles()[r.triangle];
+    btVector3 moved(0, 0, 0);
+    for (int k = 0; k < 3; ++k) {
+      const btScalar* c = &m.vertices[3 * static_cast<size_t>(t[k])];
+      moved += r.weights[k] * btVector3(c[0], c[1], c[2]);
+    }
+    (r.structure_first ? r.point->m_localPointA : r.point->m_localPointB) = moved;
+  }
+}
+
+int DeformingMeshes::mesh_of(const btPersistentManifold& manifold, bool* structure_first) const {
+  // Train bodies carry their index (≥ 0), structure meshes −1 − mesh.
+  *structure_first = manifold.getBody0()->getUserIndex() < 0;
+  const btCollisionObject* structure = *structure_first ? manifold.getBody0() : manifold.getBody1();
+  const btCollisionObject* body = *structure_first ? manifold.getBody1() : manifold.getBody0();
+  const int mesh = -1 - structure->getUserIndex();
+  if (mesh < 0 || mesh >= static_cast<int>(meshes_.size()) || !meshes_[mesh] || body->getUserIndex() < 0) return -1;
+  return mesh;
+}
+
+Eigen::Vector3d DeformingMeshes::locate(int mesh, const btManifoldPoint& cp, bool structure_first, int* triangle,
+                                        Eigen::Vector3d* point) const {
+  const Mesh& m = *meshes_[mesh];
+  // The point on the structure in the mesh's frame (the track frame; the
+  // kinematic body only translates), on the triangle Bullet found it on.
+  const btVector3& local = structure_first ? cp.m_localPointA : cp.m_localPointB;
+  *triangle = structure_first ? cp.m_index0 : cp.m_index1;
+  const Eigen::Vector3i& t = m.surface->geometry.triangles()[*triangle];
+  Eigen::Vector3d corner[3];
+  for (int k = 0; k < 3; ++k) {
+    const btScalar* c = &m.vertices[3 * static_cast<size_t>(t[k])];
+    corner[k] = Eigen::Vector3d(c[0], c[1], c[2]);
+  }
+  *point = Eigen::Vector3d(local.x(), local.y(), local.z());
+  return bodycontact::barycentric(*point, corner[0], corner[1], corner[2]);
+}
+
+void DeformingMeshes::couple_contact_rows(btPersistentManifold* const* manifolds, int count,
+                                          btAlignedObjectArray<btSolverConstraint>& rows,
+                                          const btAlignedObjectArray<btSolverBody>& bodies,
+                                          const btContactSolverInfo& info) {
+  row_points_.clear();
+  bool any = false;
+  for (int i = 0; i < count; ++i) {
+    bool structure_first;
+    const int mesh = mesh_of(*manifolds[i], &structure_first);
+    if (mesh < 0) continue;
+    if (!any) mesh_sums_.setZero(), any = true;
+    const bodycontact::StructureAttachment& a = *meshes_[mesh]->surface->attachment;
+    const Eigen::Vector3i* triangles = meshes_[mesh]->surface->geometry.triangles().data();
+    for (int p = 0; p < manifolds[i]->getNumContacts() && row_points_.size() < row_points_.capacity(); ++p) {
+      btManifoldPoint& cp = manifolds[i]->getContactPoint(p);
+      int triangle;
+      Eigen::Vector3d point;
+      const Eigen::Vector3d w = locate(mesh, cp, structure_first, &triangle, &point);
+      // Φ_pᵀn, n from the wall towards the body.
+      const btVector3 n = structure_first ? -cp.m_normalWorldOnB : cp.m_normalWorldOnB;
+      auto column = row_shapes_.col(static_cast<Eigen::Index>(row_points_.size()));
+      column.setZero();
+      for (int k = 0; k < 3; ++k) a.add_vertex_force(triangles[triangle][k], w[k], Eigen::Vector3d(n.x(), n.y(), n.z()), column);
+      mesh_sums_.col(mesh) += column;
+      row_points_.push_back({&cp, mesh, structure_first, triangle, w});
+    }
+  }
+  if (row_points_.empty()) return;
+  for (int r = 0; r < rows.size(); ++r) {
+    btSolverConstraint& row = rows[r];
+    size_t j = 0;
+    while (j < row_points_.size() && row_points_[j].point != row.m_originalContactPoint) ++j;
+    if (j == row_points_.size() || row.m_jacDiagABInv == 0.0) continue;
+    const auto column = row_shapes_.col(static_cast<Eigen::Index>(j));
+    // The wall's velocity towards the body at the point, and the velocity it
+    // takes back per unit impulse if the wall's contacts share the impulse alike.
+    const double approach = column.dot(q_rate_);
+    const double mobility = column.dot(mesh_sums_.col(row_points_[j].mesh));
+    const double a = effective_inverse_mass(row, bodies[row.m_solverBodyIdA].m_originalBody,
+                                            bodies[row.m_solverBodyIdB].m_originalBody);
+    // Bullet left m_rhs = D·(target − J·v*) with D = 1/A and no compliance;
+    // the row becomes λ·(A + mobility) = target + approach − J·v* (soft_row.hpp's form).
+    const double d_old = row.m_jacDiagABInv, d = 1.0 / (a + std::max(mobility, 0.0));
+    double target = row.m_rhs / d_old, push = row.m_rhsPenetration / d_old;
+    // A shallow penetration Bullet corrects in the velocity (Baumgarte: erp·δ/Δt,
+    // 2 m/s per mm at Δt = 1e-4 s), which is momentum from nowhere that would
+    // also go to the modes; the wall moving into a hull between steps makes
+    // such penetrations. Corrected in the split (position-only) pass instead.
+    const double penetration = row_points_[j].point->getDistance() + info.m_linearSlop;
+    if (info.m_splitImpulse && push == 0.0 && penetration < 0.0) {
+      push = -penetration * info.m_erp2 / info.m_timeStep;
+      target -= push;
+    }
+    row.m_rhs = (target + approach) * d;
+    row.m_rhsPenetration = push * d;
+    row.m_jacDiagABInv = d;
+    row.m_cfm = std::max(mobility, 0.0) * d;
+  }
 }
 
 void DeformingMeshes::add_impulses(btCollisionDispatcher& dispatcher, Eigen::Ref<Eigen::VectorXd> modal_impulse) {
   contacts_.clear();
   for (int i = 0; i < dispatcher.getNumManifolds(); ++i) {
     const btPersistentManifold* manifold = dispatcher.getManifoldByIndexInternal(i);
-    // Train bodies carry their index (≥ 0), structure meshes −1 − mesh.
-    const bool structure_first = manifold->getBody0()->getUserIndex() < 0;
-    const btCollisionObject* structure = structure_first ? manifold->getBody0() : manifold->getBody1();
-    const btCollisionObject* body = structure_first ? manifold->getBody1() : manifold->getBody0();
-    const int mesh = -1 - structure->getUserIndex();
-    if (mesh < 0 || mesh >= static_cast<int>(meshes_.size()) || !meshes_[mesh] || body->getUserIndex() < 0) continue;
-    const Mesh& m = *meshes_[mesh];
-    const bodycontact::StructureAttachment& a = *m.surface->attachment;
+    bool structure_first;
+    const int mesh = mesh_of(*manifold, &structure_first);
+    if (mesh < 0) continue;
+    const bodycontact::StructureAttachment& a = *meshes_[mesh]->surface->attachment;
+    const int body = (structure_first ? manifold->getBody1() : manifold->getBody0())->getUserIndex();
     for (int p = 0; p < manifold->getNumContacts(); ++p) {
       const btManifoldPoint& cp = manifold->getContactPoint(p);
       // What Bullet applied to body 0 (normal from body 1 to body 0, friction
@@ -156,22 +272,13 @@ void DeformingMeshes::add_impulses(btCollisionDispatcher& dispatcher, Eigen::Ref
       if (cp.m_appliedImpulseLateral2 != 0.0) on_first += cp.m_lateralFrictionDir2 * cp.m_appliedImpulseLateral2, any = true;
       if (!any) continue;
       const btVector3 on_structure = structure_first ? on_first : -on_first;
-      // The point on the structure in the mesh's frame (the track frame; the
-      // kinematic body only translates), on the triangle Bullet found it on.
-      const btVector3& local = structure_first ? cp.m_localPointA : cp.m_localPointB;
-      const int triangle = structure_first ? cp.m_index0 : cp.m_index1;
-      const Eigen::Vector3i& t = m.surface->geometry.triangles()[triangle];
-      Eigen::Vector3d corner[3];
-      for (int k = 0; k < 3; ++k) {
-        const btScalar* c = &m.vertices[3 * static_cast<size_t>(t[k])];
-        corner[k] = Eigen::Vector3d(c[0], c[1], c[2]);
-      }
-      const Eigen::Vector3d point(local.x(), local.y(), local.z());
-      const Eigen::Vector3d w = bodycontact::barycentric(point, corner[0], corner[1], corner[2]);
+      int triangle;
+      Eigen::Vector3d point;
+      const Eigen::Vector3d w = locate(mesh, cp, structure_first, &triangle, &point);
+      const Eigen::Vector3i& t = meshes_[mesh]->surface->geometry.triangles()[triangle];
       const Eigen::Vector3d impulse(on_structure.x(), on_structure.y(), on_structure.z());
       for (int k = 0; k < 3; ++k) a.add_vertex_force(t[k], w[k], impulse, modal_impulse);
-      if (contacts_.size() < contacts_.capacity())
-        contacts_.push_back({mesh, triangle, body->getUserIndex(), point, w, impulse});
+      if (contacts_.size() < contacts_.capacity()) contacts_.push_back({mesh, triangle, body, point, w, impulse});
     }
   }
 }
@@ -183,6 +290,30 @@ Eigen::Vector3d DeformingMeshes::vertex(int mesh, int v) const {
 
 int DeformingMeshes::vertex_count(int mesh) const {
   return meshes_[mesh] ? static_cast<int>(meshes_[mesh]->vertices.size() / 3) : 0;
+}
+
+void reserve_collision_pairs(btCollisionWorld& world, btCollisionDispatcher& dispatcher) {
+  const btCollisionObjectArray& objects = world.getCollisionObjectArray();
+  btOverlappingPairCache& cache = *world.getPairCache();
+  std::vector<std::pair<btCollisionObject*, btCollisionObject*>> pairs;
+  for (int i = 0; i < objects.size(); ++i)
+    for (int j = 0; j < objects.size(); ++j)
+      if (objects[i]->getUserIndex() >= 0 && objects[j]->getUserIndex() < 0 && objects[i]->getBroadphaseHandle() &&
+          objects[j]->getBroadphaseHandle() && cache.needsBroadphaseCollision(objects[i]->getBroadphaseHandle(), objects[j]->getBroadphaseHandle()))
+        pairs.emplace_back(objects[i], objects[j]);
+  std::vector<btPersistentManifold*> manifolds;
+  for (const auto& [a, b] : pairs) {
+    cache.addOverlappingPair(a->getBroadphaseHandle(), b->getBroadphaseHandle());
+    manifolds.push_back(dispatcher.getNewManifold(a, b));
+  }
+  for (btPersistentManifold* m : manifolds) dispatcher.releaseManifold(m);
+  for (const auto& [a, b] : pairs) cache.removeOverlappingPair(a->getBroadphaseHandle(), b->getBroadphaseHandle(), &dispatcher);
+}
+
+void CollisionRowSolver::convertContacts(btPersistentManifold** manifolds, int count, const btContactSolverInfo& info) {
+  SoftRowSolver::convertContacts(manifolds, count, info);
+  if (meshes)
+    meshes->couple_contact_rows(manifolds, count, m_tmpSolverContactConstraintPool, m_tmpSolverBodyPool, info);
 }
 
 }  // namespace quakerail::bullet

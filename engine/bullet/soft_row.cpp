@@ -23,20 +23,18 @@ double implicitness(double stiffness, double damping, double time_step, double i
   return s <= 1.0 ? 0.0 : 1.0 - 1.0 / s;
 }
 
-namespace {
-
-/// J·M⁻¹·Jᵀ of a row as the impulses actually move the bodies (with the
-/// bodies' linear and angular factors, which Bullet's joint setup leaves out).
-double effective_inverse_mass(const btSolverConstraint& row, const btRigidBody& a, const btRigidBody& b) {
+double effective_inverse_mass(const btSolverConstraint& row, const btRigidBody* a, const btRigidBody* b) {
   double s = 0.0;
-  s += a.getInvMass() * row.m_contactNormal1.dot(row.m_contactNormal1 * a.getLinearFactor());
-  s += row.m_relpos1CrossNormal.dot(row.m_angularComponentA);
-  s += b.getInvMass() * row.m_contactNormal2.dot(row.m_contactNormal2 * b.getLinearFactor());
-  s += row.m_relpos2CrossNormal.dot(row.m_angularComponentB);
+  if (a) {
+    s += a->getInvMass() * row.m_contactNormal1.dot(row.m_contactNormal1 * a->getLinearFactor());
+    s += row.m_relpos1CrossNormal.dot(row.m_angularComponentA);
+  }
+  if (b) {
+    s += b->getInvMass() * row.m_contactNormal2.dot(row.m_contactNormal2 * b->getLinearFactor());
+    s += row.m_relpos2CrossNormal.dot(row.m_angularComponentB);
+  }
   return s;
 }
-
-}  // namespace
 
 void SoftRowSolver::convertJoints(btTypedConstraint** constraints, int numConstraints,
                                   const btContactSolverInfo& info) {
@@ -49,7 +47,7 @@ void SoftRowSolver::convertJoints(btTypedConstraint** constraints, int numConstr
     // Bullet left m_rhs = (e − J·v*)/A_setup and m_cfm = compliance (as set in getInfo2).
     const double error = row.m_rhs / row.m_jacDiagABInv;
     const double compliance = row.m_cfm;
-    const double a = effective_inverse_mass(row, constraint->getRigidBodyA(), constraint->getRigidBodyB());
+    const double a = effective_inverse_mass(row, &constraint->getRigidBodyA(), &constraint->getRigidBodyB());
     const double d = 1.0 / (a + compliance);
     row.m_jacDiagABInv = d;
     row.m_rhs = error * d;

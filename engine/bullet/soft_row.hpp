@@ -47,6 +47,11 @@ SoftRow soft_row(double force, double stiffness, double damping, double row_velo
 /// times), so rows are no more implicit than stability needs.
 double implicitness(double stiffness, double damping, double time_step, double inverse_mass);
 
+/// J·M⁻¹·Jᵀ of a solver row as its impulses move the bodies (with the bodies'
+/// linear and angular factors, which Bullet's row setup leaves out); a null
+/// body (Bullet's fixed one) adds nothing.
+double effective_inverse_mass(const btSolverConstraint& row, const btRigidBody* a, const btRigidBody* b);
+
 /// Constraints whose rows carry SoftRow values set getUserConstraintType() to this.
 inline constexpr int kSoftRowConstraintType = 0x5172;
 

@@ -643,8 +643,10 @@ std::vector<ElementSpec> build_schema() {
                 choice("bullet-collisions", "off|meshes", "off",
                        "Bullet only: off (all contact from the paper's laws), or meshes: car bodies and bogies "
                        "also collide, as convex hulls of their meshes (meshes/car_body.obj, bogie_frame.obj), "
-                       "with the whole meshes of a rigid structure's <contact-surface>s (docs/model.md §7b). "
-                       "Wheelsets have no shape; bodies of the train do not collide with each other."),
+                       "with the whole meshes of a rigid structure's <contact-surface>s, or with a flexible "
+                       "structure's contact surfaces Γ, which follow its modes and whose blows load them "
+                       "(docs/model.md §7b). Wheelsets have no shape; bodies of the train do not collide with "
+                       "each other."),
                 positive("duration", dim::time, "10 s", "Simulated time."),
                 quantity("time-step", dim::time, "1e-4 s", "Time step Δt.", 0.0, 0.1, true),
                 positive("tolerance", dim::none, "1e-7", "Convergence tolerance of the iteration (relative change)."),

@@ -273,37 +273,35 @@ void counting_bullet_free(void* p) { std::free(p); }
 }  // namespace
 
 // The engine's time loop with the deforming meshes allocates nothing once
-// warm, blows included: warmed up to just after the first blow (which creates
-// Bullet's contact manifold), counted from there on over the next blows.
-// (Simulation's events are left out: an event's name longer than the string's
-// small buffer, as flange-contact-end, allocates.)
+// warm, blows included. Bullet grows its island and contact arrays the first
+// time a number of manifolds with points coexist, so the warm-up is the same
+// push once through (0.3 s); the engine is then set back to the initial state
+// and the push counted a second time, its blows included.
 TEST(BulletFlexibleCollisions, TimeLoopWithBlowsDoesNotAllocate) {
   btAlignedAllocSetCustom(counting_bullet_alloc, counting_bullet_free);
   const qs::Model model = wall_model("meshes");
   quakerail::bullet::BulletEngine engine(model);
-  qs::State state = initial_state(model);
   qs::Scratch scratch(model);
-  engine.start(state, scratch);
   const auto& contacts = engine.deforming_meshes()->contacts();
-  int first = -1;
-  for (int k = 0; state.time < 0.2 && (first < 0 || k < first + 10); ++k) {
-    ASSERT_TRUE(engine.step(state, scratch).finite);
-    if (first < 0 && !contacts.empty()) first = k;
+  int blow_steps[2] = {0, 0};
+  long allocations = -1;
+  for (int pass = 0; pass < 2; ++pass) {
+    qs::State state = initial_state(model);
+    engine.start(state, scratch);
+    bool finite = true;
+    auto run = [&] {
+      while (state.time < 0.3) {
+        finite = finite && engine.step(state, scratch).finite;
+        blow_steps[pass] += !contacts.empty();
+      }
+    };
+    bullet_allocations = 0;
+    if (pass == 0) run();
+    else allocations = quakerail::testing::allocations_during(run);
+    EXPECT_TRUE(finite);
   }
-  ASSERT_GE(first, 0) << "no blow in 0.2 s";
-  bullet_allocations = 0;
-  int blow_steps = 0;
-  bool finite = true;
-  const long allocations = quakerail::testing::allocations_during([&] {
-    while (state.time < 0.3) {
-      finite = finite && engine.step(state, scratch).finite;
-      blow_steps += !contacts.empty();
-    }
-  });
-  std::printf("first blow in step %d; %d steps with contact in the counted %.3f s\n", first, blow_steps,
-              0.3 - (first + 10) * model.solver.time_step);
-  EXPECT_TRUE(finite);
-  EXPECT_GE(blow_steps, 1);
+  std::printf("steps with contact: %d in the warm-up, %d in the counted push\n", blow_steps[0], blow_steps[1]);
+  EXPECT_GE(blow_steps[1], 1);
   EXPECT_EQ(allocations, 0);
   EXPECT_EQ(bullet_allocations.load(), 0);
   btAlignedAllocSetCustom(std::malloc, std::free);
