@@ -193,8 +193,9 @@ struct BulletEngine::Impl {
   }
 
   /// The Γ of a flexible structure at the state's modal coordinates (and
-  /// rates, for the contact rows), over the track positions the train's hulls can reach (train_x_min…max, 2 m margin,
-  /// in the world; a point at world x is at track x + car_start[0] + V·t).
+  /// rates, for the contact rows), over the track positions the train's hulls
+  /// can reach (train_x_min…max with their 2 m margin are world x; a point at
+  /// world x is at track x + car_start[0] + V·t).
   void move_deforming_meshes(const State& state) {
     const double shift = model.train.car_start[0] + model.train.speed * state.time;
     const int modes = flexible->mode_count();
