@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "bullet/deforming_meshes.hpp"
 #include "bullet/soft_row.hpp"
 #include "common/error.hpp"
 #include "contact/post_derailment.hpp"
@@ -138,14 +139,14 @@ void near_callback(btBroadphasePair& pair, btCollisionDispatcher& dispatcher, co
   }
 }
 
-class OrderedContactSolver final : public SoftRowSolver {
+class OrderedContactSolver final : public CollisionRowSolver {
  public:
   btScalar solveGroup(btCollisionObject** bodies, int body_count, btPersistentManifold** manifolds,
                       int manifold_count, btTypedConstraint** constraints, int constraint_count,
                       const btContactSolverInfo& info, btIDebugDraw* draw, btDispatcher* dispatcher) override {
     std::sort(manifolds, manifolds + manifold_count, manifold_before);  // in place: no allocation
-    return SoftRowSolver::solveGroup(bodies, body_count, manifolds, manifold_count, constraints, constraint_count,
-                                     info, draw, dispatcher);
+    return CollisionRowSolver::solveGroup(bodies, body_count, manifolds, manifold_count, constraints,
+                                          constraint_count, info, draw, dispatcher);
   }
 };
 
@@ -253,6 +254,7 @@ struct BulletEngine::Impl {
   std::vector<StructureCopy> structure_copies;
   std::vector<int> copies_per_mesh;
   std::vector<double> mesh_x_min, mesh_x_max;
+  std::unique_ptr<DeformingMeshes> deforming;  // the Γ of a flexible structure (null: none)
   double train_x_min = 1e300, train_x_max = -1e300;  // world x the train's hulls can reach (with a margin)
   std::vector<const btPersistentManifold*> ordered_manifolds;  // record_collisions' and save's scratch (reserved)
   std::string settings;  // what a checkpoint must have been written with
@@ -286,6 +288,17 @@ struct BulletEngine::Impl {
       c.body->setLinearVelocity(btVector3(-V, 0, 0));
       c.body->setInterpolationLinearVelocity(btVector3(-V, 0, 0));
     }
+  }
+
+  /// The Γ of a flexible structure at the state's modal coordinates (and
+  /// rates, for the contact rows), over the track positions the train's hulls
+  /// can reach (train_x_min…max with their 2 m margin are world x; a point at
+  /// world x is at track x + car_start[0] + V·t).
+  void move_deforming_meshes(const State& state) {
+    const double shift = model.train.car_start[0] + model.train.speed * state.time;
+    const int modes = flexible->mode_count();
+    deforming->move(state.position.tail(modes), state.velocity.tail(modes), train_x_min + shift, train_x_max + shift,
+                    dispatcher);
   }
 
   /// After Bullet's step: per body the normal force of its collisions (Σ
@@ -862,13 +875,21 @@ BulletEngine::BulletEngine(const Model& model) : impl_(std::make_unique<Impl>(mo
     // car body reach little beyond its nominal extent along x.
     m.train_x_min -= 2.0;
     m.train_x_max += 2.0;
+    if (model.structure) m.deforming = std::make_unique<DeformingMeshes>(model, train.bodies.size());
+    m.solver.meshes = m.deforming.get();
     for (size_t j = 0; j < model.collision_meshes.size(); ++j) {
       const solver::CollisionMesh& mesh = model.collision_meshes[j];
-      auto triangles = std::make_unique<btTriangleMesh>(true, false);
-      for (const Eigen::Vector3i& t : mesh.mesh.triangles)
-        triangles->addTriangle(bt(mesh.mesh.vertices[t[0]]), bt(mesh.mesh.vertices[t[1]]),
-                               bt(mesh.mesh.vertices[t[2]]), false);
-      auto shape = std::make_unique<btBvhTriangleMeshShape>(triangles.get(), true);
+      std::unique_ptr<btTriangleMesh> triangles;
+      std::unique_ptr<btBvhTriangleMeshShape> shape;
+      btBvhTriangleMeshShape* copy_shape = m.deforming ? m.deforming->shape(static_cast<int>(j)) : nullptr;
+      if (!copy_shape) {  // else a Γ of a flexible structure, moved with the modes (deforming_meshes.hpp)
+        triangles = std::make_unique<btTriangleMesh>(true, false);
+        for (const Eigen::Vector3i& t : mesh.mesh.triangles)
+          triangles->addTriangle(bt(mesh.mesh.vertices[t[0]]), bt(mesh.mesh.vertices[t[1]]),
+                                 bt(mesh.mesh.vertices[t[2]]), false);
+        shape = std::make_unique<btBvhTriangleMeshShape>(triangles.get(), true);
+        copy_shape = shape.get();
+      }
       const Eigen::AlignedBox3d box = mesh.mesh.bounds();
       m.mesh_x_min.push_back(box.min().x());
       m.mesh_x_max.push_back(box.max().x());
@@ -878,7 +899,7 @@ BulletEngine::BulletEngine(const Model& model) : impl_(std::make_unique<Impl>(mo
                                          : 1;
       m.copies_per_mesh.push_back(copies);
       for (int k = 0; k < copies; ++k) {
-        btRigidBody::btRigidBodyConstructionInfo ci(0.0, nullptr, shape.get(), btVector3(0, 0, 0));
+        btRigidBody::btRigidBodyConstructionInfo ci(0.0, nullptr, copy_shape, btVector3(0, 0, 0));
         auto rb = std::make_unique<btRigidBody>(ci);
         rb->setCollisionFlags(rb->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
         rb->setActivationState(DISABLE_DEACTIVATION);
@@ -897,6 +918,7 @@ BulletEngine::BulletEngine(const Model& model) : impl_(std::make_unique<Impl>(mo
     size_t hull_bodies = 0;
     for (const auto& h : m.hulls) hull_bodies += h ? 1 : 0;
     m.ordered_manifolds.reserve(hull_bodies * m.structure_copies.size());  // at most one per pair
+    reserve_collision_pairs(m.world, m.dispatcher);
   }
   for (const vehicle::Wheel& wheel : train.wheels) {
     auto c = std::make_unique<WheelRailConstraint>(*m.bodies[wheel.body]);
@@ -927,6 +949,8 @@ BulletEngine::BulletEngine(const Model& model) : impl_(std::make_unique<Impl>(mo
     m.springs_before.assign(m.flexible->springs.size(), structure::HysteresisState{});
   }
 }
+
+const DeformingMeshes* BulletEngine::deforming_meshes() const { return impl_->deforming.get(); }
 
 BulletEngine::~BulletEngine() {
   Impl& m = *impl_;
@@ -996,9 +1020,13 @@ solver::StepReport BulletEngine::step(State& state, Scratch& scratch) {
   m.previous_velocity = state.velocity;
   m.clear_feedback();
   if (m.collisions) m.place_structure(state.time);
+  if (m.deforming) m.move_deforming_meshes(state);
   if (m.small_angle) m.linearise_torques();
   m.world.stepSimulation(dt, 0);  // one internal step of exactly dt
   m.record_collisions(scratch);
+  // The blows on a flexible structure kick its modes at the start of the step,
+  // as the wheels' impulses do in advance_modes (unit modal masses).
+  if (m.deforming) m.deforming->add_impulses(m.dispatcher, state.velocity.tail(m.flexible->mode_count()));
   m.prepared = false;
   if (m.flexible) m.advance_modes(state.time, state, scratch);
   if (m.small_angle) m.integrate_angles(state, dt);
@@ -1132,6 +1160,7 @@ void BulletEngine::restore(solver::CheckpointReader& r, const State& state, Scra
   // this time); a saved manifold whose pair is not among them has its AABBs
   // apart, which the next step would drop anyway (near_callback).
   m.place_structure(state.time);
+  if (m.deforming) m.move_deforming_meshes(state);
   m.world.updateAabbs();
   m.world.computeOverlappingPairs();
   btManifoldArray found;

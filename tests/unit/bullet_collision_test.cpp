@@ -177,9 +177,10 @@ void expect_identical_runs(const std::string& text_off, const std::string& text_
   }
   EXPECT_GT(compared, 1000);
   // No collision acted.
-  for (size_t c = 0; c < b.channels().size(); ++c)
-    if (b.channels()[c].name.find(".collision-") != std::string::npos)
-      for (size_t i = 0; i < b.rows(); ++i) EXPECT_EQ(b.value(i, static_cast<int>(c)), 0.0) << b.channels()[c].name;
+  for (size_t c = 0; c < b.channels().size(); ++c) {
+    if (b.channels()[c].name.find(".collision-") == std::string::npos) continue;
+    for (size_t i = 0; i < b.rows(); ++i) EXPECT_EQ(b.value(i, static_cast<int>(c)), 0.0) << b.channels()[c].name;
+  }
   for (const auto& e : on.events()) EXPECT_EQ(e.kind.rfind("body-collision", 0), std::string::npos) << e.time;
 }
 
