@@ -475,6 +475,28 @@ TEST(CheckpointRegression, BulletOnAFlexibleStructureContinuesBitIdentical) {
 // A checkpoint is for the solver that wrote it: the modal solver's refused by
 // the Bullet engine and the other way round, and a small-angle engine's by a
 // large-rotation one.
+// Mesh collisions on a flexible structure: the car body pushed at 1.5 m/s
+// against a 40 m viaduct's right wall shell, whose contact surface moves with
+// the modes and takes the blows (bullet/deforming_meshes.hpp); checkpoints
+// while the car body is in contact with the deforming wall.
+TEST(CheckpointRegression, BulletMeshCollisionOnAFlexibleWallIsBitIdentical) {
+  const std::string xml =
+      "<scene name=\"flexible-wall\"><include file=\"vehicles/shinkansen.xml\"/><train speed=\"36 km/h\" "
+      "start=\"20 m\"><car/></train><track/><structure kind=\"modal\" modes=\"40\" damping=\"0.02\"><viaduct "
+      "blocks=\"1\" spans-per-block=\"4\" span=\"10 m\" deck-width=\"3.7 m\" column-spacing=\"2.4 m\" "
+      "slab-elements-across=\"6\" wall-height=\"3 m\" wall-elements-high=\"3\"/><contact-surface "
+      "name=\"right-wall\" side=\"right\" lower=\"0.9 m\" upper=\"1.3 m\"/></structure><excitation><lateral><sine "
+      "frequency=\"5 Hz\" amplitude=\"2 m/s^2\" waves=\"1\"/></lateral></excitation><solver method=\"bullet\" "
+      "bullet-collisions=\"meshes\" duration=\"0.2 s\" time-step=\"1e-4 s\"/><output rate=\"1000 Hz\"/></scene>";
+  const auto model = compile_text(xml);
+  expect_collision_resumed_identical("flexible-wall", xml, [&model](quakerail::solver::Simulation& sim) {
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(model.dof_count()), v = x;
+    for (const auto& b : model.train.bodies)
+      if (b.kind == quakerail::vehicle::BodyKind::CarBody) v[b.dof[quakerail::vehicle::kLateral]] = -1.5;
+    sim.set_initial_state(x, v);
+  });
+}
+
 TEST(CheckpointRegression, RestoreRefusesAnotherSolversCheckpoint) {
   const auto modal = with_solver(scene_with_cars(1), "method=\"modal\"");
   const auto bullet = with_solver(scene_with_cars(1), "method=\"bullet\"");
