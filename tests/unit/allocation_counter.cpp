@@ -1,11 +1,25 @@
 #include "allocation_counter.hpp"
 
+#include <LinearMath/btAlignedAllocator.h>
+
 #include <cstdlib>
 #include <new>
 
 namespace quakerail::testing {
 std::atomic<bool> count_allocations{false};
 std::atomic<long> allocations{0};
+std::atomic<long> bullet_allocations{0};
+
+namespace {
+void* counting_bullet_alloc(size_t size) {
+  ++bullet_allocations;
+  return std::malloc(size);
+}
+void bullet_free(void* p) { std::free(p); }
+}  // namespace
+
+CountBulletAllocations::CountBulletAllocations() { btAlignedAllocSetCustom(counting_bullet_alloc, bullet_free); }
+CountBulletAllocations::~CountBulletAllocations() { btAlignedAllocSetCustom(std::malloc, std::free); }
 }  // namespace quakerail::testing
 
 void* operator new(std::size_t size) {

@@ -142,30 +142,20 @@ TEST(BulletEngine, SameGeneralisedForcesOnAFlexibleStructure) {
               worst, 1e3 * rail);
 }
 
-namespace {
-// Bullet allocates through btAlignedAlloc (malloc underneath), which the
-// operator-new counter does not see: count it here.
-std::atomic<long> bullet_allocations{0};
-void* counting_bullet_alloc(size_t size) {
-  ++bullet_allocations;
-  return std::malloc(size);
-}
-void counting_bullet_free(void* p) { std::free(p); }
-}  // namespace
 
 // A Bullet run on a flexible structure allocates nothing in its time loop
 // once warm: the modes, rail rows, springs and monitors work in preallocated
 // buffers (operator new), and Bullet's own arrays keep their capacity from
 // step to step (btAlignedAlloc).
 TEST(BulletEngine, FlexibleRunTimeLoopDoesNotAllocate) {
-  btAlignedAllocSetCustom(counting_bullet_alloc, counting_bullet_free);  // malloc/free either way
+  const quakerail::testing::CountBulletAllocations counting;
   const qs::Model model = qs::compile(quakerail::scene::read_scene_text(girder_scene("bullet", "-5 m"), "girder.xml"));
   qs::Simulation simulation(model);
   ASSERT_EQ(simulation.run({}, 0.1).status, qs::RunStatus::Completed);
-  EXPECT_GT(bullet_allocations.load(), 0);  // the counter does see Bullet's allocations (world, bodies)
-  bullet_allocations = 0;
+  EXPECT_GT(quakerail::testing::bullet_allocations.load(), 0);  // the counter does see Bullet's allocations (world, bodies)
+  quakerail::testing::bullet_allocations = 0;
   const long allocations = quakerail::testing::allocations_during([&] { simulation.run({}, 0.2); });
   EXPECT_EQ(allocations, 0);
-  EXPECT_EQ(bullet_allocations.load(), 0);
+  EXPECT_EQ(quakerail::testing::bullet_allocations.load(), 0);
   EXPECT_NEAR(simulation.state().time, 0.2, 1e-9);
 }

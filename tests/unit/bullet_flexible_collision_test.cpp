@@ -263,14 +263,6 @@ TEST(BulletFlexibleCollisions, BlowImpulsesGoToTheModesThroughTheBinding) {
   }
 }
 
-namespace {
-std::atomic<long> bullet_allocations{0};
-void* counting_bullet_alloc(size_t size) {
-  ++bullet_allocations;
-  return std::malloc(size);
-}
-void counting_bullet_free(void* p) { std::free(p); }
-}  // namespace
 
 // The engine's time loop with the deforming meshes allocates nothing once
 // warm, blows included. Bullet grows its island and contact arrays the first
@@ -278,7 +270,7 @@ void counting_bullet_free(void* p) { std::free(p); }
 // push once through (0.3 s); the engine is then set back to the initial state
 // and the push counted a second time, its blows included.
 TEST(BulletFlexibleCollisions, TimeLoopWithBlowsDoesNotAllocate) {
-  btAlignedAllocSetCustom(counting_bullet_alloc, counting_bullet_free);
+  const quakerail::testing::CountBulletAllocations counting;
   const qs::Model model = wall_model("meshes");
   quakerail::bullet::BulletEngine engine(model);
   qs::Scratch scratch(model);
@@ -295,7 +287,7 @@ TEST(BulletFlexibleCollisions, TimeLoopWithBlowsDoesNotAllocate) {
         blow_steps[pass] += !contacts.empty();
       }
     };
-    bullet_allocations = 0;
+    quakerail::testing::bullet_allocations = 0;
     if (pass == 0) run();
     else allocations = quakerail::testing::allocations_during(run);
     EXPECT_TRUE(finite);
@@ -303,6 +295,5 @@ TEST(BulletFlexibleCollisions, TimeLoopWithBlowsDoesNotAllocate) {
   std::printf("steps with contact: %d in the warm-up, %d in the counted push\n", blow_steps[0], blow_steps[1]);
   EXPECT_GE(blow_steps[1], 1);
   EXPECT_EQ(allocations, 0);
-  EXPECT_EQ(bullet_allocations.load(), 0);
-  btAlignedAllocSetCustom(std::malloc, std::free);
+  EXPECT_EQ(quakerail::testing::bullet_allocations.load(), 0);
 }
