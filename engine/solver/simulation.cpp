@@ -435,7 +435,8 @@ void Simulation::update_collision_events() {
       }
     } else if (r.active) {
       r.active = false;
-      const std::string mesh = r.mesh >= 0 ? model_.collision_meshes[r.mesh].name : "";
+      static const std::string kNoMesh;
+      const std::string& mesh = r.mesh >= 0 ? model_.collision_meshes[r.mesh].name : kNoMesh;
       if (events_.size() + 2 <= events_.capacity()) {
         events_.push_back({r.peak_time, "body-collision-peak", body.car + 1, 0, body.name, mesh, r.peak_force, "N"});
         events_.push_back({state_.time, "body-collision-end", body.car + 1, 0, body.name, mesh, 0.0, "N"});

@@ -8,13 +8,11 @@
 //   build/tests/quakerail_bench --benchmark_filter=Run
 #include <benchmark/benchmark.h>
 
-#include <ctime>
 #include <string>
 #include <vector>
 
 #include "scene/document.hpp"
-#include "solver/model.hpp"
-#include "solver/simulation.hpp"
+#include "timed_runs.hpp"
 
 namespace qs = quakerail::solver;
 
@@ -25,35 +23,21 @@ void run_scene(benchmark::State& state, const std::string& scene_file,
   const double duration = static_cast<double>(state.range(0));
   more.push_back({"solver.duration", std::to_string(duration) + " s"});
   more.push_back({"solver.time-step", "1e-4 s"});
+  more.push_back({"solver.method", "modal"});  // this file times the modal solver (bullet is the default)
   const quakerail::scene::Node scene =
       quakerail::scene::read_scene(std::string(QUAKERAIL_SOURCE_DIR) + "/scenes/" + scene_file, more);
   const qs::Model model = qs::compile(scene);
-  double simulated = 0.0, wall = 0.0, cpu = 0.0;
   long steps = 0, iterations = 0, subdivided = 0;
   bool derailed = false;
-  for (auto _ : state) {
-    qs::Simulation simulation(model);
-    const std::clock_t cpu_start = std::clock();
-    const qs::RunResult result = simulation.run();
-    cpu += static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
-    if (result.status != qs::RunStatus::Completed) {
-      state.SkipWithError(result.message.c_str());
-      break;
-    }
-    simulated += result.simulated_time;
-    wall += result.wall_time;
-    steps += result.steps;
-    iterations += result.iterations;
-    subdivided += result.subdivided_steps;
-    for (const auto& e : simulation.events()) derailed = derailed || e.kind == "derailment";
-    benchmark::DoNotOptimize(simulation.state().position.data());
-  }
+  const quakerail::bench::RunTimes times =
+      quakerail::bench::timed_runs(state, model, [&](const qs::Simulation& simulation, const qs::RunResult& result) {
+        steps += result.steps;
+        iterations += result.iterations;
+        subdivided += result.subdivided_steps;
+        for (const auto& e : simulation.events()) derailed = derailed || e.kind == "derailment";
+      });
   state.counters["simulated_s"] = duration;
-  // Simulated seconds per wall-clock second, and per second of this process's
-  // CPU time (the same on an idle core; the CPU figure is the one to quote
-  // when other work shares the machine).
-  state.counters["real_time_factor"] = wall > 0 ? simulated / wall : 0.0;
-  state.counters["real_time_factor_cpu"] = cpu > 0 ? simulated / cpu : 0.0;
+  quakerail::bench::set_real_time_factors(state, times);
   state.counters["iterations_per_step"] = steps > 0 ? static_cast<double>(iterations) / steps : 0.0;
   state.counters["subdivided_steps"] = static_cast<double>(subdivided) / std::max<long>(1, state.iterations());
   state.counters["derailed"] = derailed ? 1 : 0;

@@ -7,14 +7,12 @@
 //   build/tests/quakerail_bench --benchmark_filter=Solver
 #include <benchmark/benchmark.h>
 
-#include <ctime>
 #include <fstream>
 #include <sstream>
 #include <string>
 
 #include "scene/document.hpp"
-#include "solver/model.hpp"
-#include "solver/simulation.hpp"
+#include "timed_runs.hpp"
 
 namespace qs = quakerail::solver;
 
@@ -39,24 +37,11 @@ void run_solver(benchmark::State& state, const std::string& method, int cars) {
       {{"solver.duration", std::to_string(duration) + " s"}, {"solver.time-step", "1e-4 s"}, {"solver.method", method}},
       std::string(QUAKERAIL_SOURCE_DIR) + "/scenes");
   const qs::Model model = qs::compile(scene);
-  double simulated = 0.0, wall = 0.0, cpu = 0.0;
-  for (auto _ : state) {
-    qs::Simulation simulation(model);
-    const std::clock_t cpu_start = std::clock();
-    const qs::RunResult result = simulation.run();
-    cpu += static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
-    if (result.status != qs::RunStatus::Completed) {
-      state.SkipWithError(result.message.c_str());
-      break;
-    }
-    simulated += result.simulated_time;
-    wall += result.wall_time;
-    benchmark::DoNotOptimize(simulation.state().position.data());
-  }
+  const quakerail::bench::RunTimes times =
+      quakerail::bench::timed_runs(state, model, [](const qs::Simulation&, const qs::RunResult&) {});
   state.counters["simulated_s"] = duration;
   state.counters["cars"] = cars;
-  state.counters["real_time_factor"] = wall > 0 ? simulated / wall : 0.0;
-  state.counters["real_time_factor_cpu"] = cpu > 0 ? simulated / cpu : 0.0;
+  quakerail::bench::set_real_time_factors(state, times);
 }
 
 /// A scene file as it is (a flexible structure: the modal analysis is in the
@@ -67,24 +52,11 @@ void run_scene(benchmark::State& state, const std::string& file, const std::stri
       std::string(QUAKERAIL_SOURCE_DIR) + "/scenes/" + file,
       {{"solver.duration", std::to_string(duration) + " s"}, {"solver.method", method}});
   const qs::Model model = qs::compile(scene);
-  double simulated = 0.0, wall = 0.0, cpu = 0.0;
-  for (auto _ : state) {
-    qs::Simulation simulation(model);
-    const std::clock_t cpu_start = std::clock();
-    const qs::RunResult result = simulation.run();
-    cpu += static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
-    if (result.status != qs::RunStatus::Completed) {
-      state.SkipWithError(result.message.c_str());
-      break;
-    }
-    simulated += result.simulated_time;
-    wall += result.wall_time;
-    benchmark::DoNotOptimize(simulation.state().position.data());
-  }
+  const quakerail::bench::RunTimes times =
+      quakerail::bench::timed_runs(state, model, [](const qs::Simulation&, const qs::RunResult&) {});
   state.counters["simulated_s"] = duration;
   state.counters["modes"] = model.mode_count();
-  state.counters["real_time_factor"] = wall > 0 ? simulated / wall : 0.0;
-  state.counters["real_time_factor_cpu"] = cpu > 0 ? simulated / cpu : 0.0;
+  quakerail::bench::set_real_time_factors(state, times);
 }
 
 void BM_SolverModal1Car(benchmark::State& s) { run_solver(s, "modal", 1); }
