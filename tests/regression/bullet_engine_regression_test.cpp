@@ -32,6 +32,16 @@ int run(const std::string& arguments) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+/// `quakerail compare` of a scene in scenes/ into `dir` (emptied first), with
+/// further options; the exit code. comparison(dir): its compare.json.
+int compare(const std::string& scene, const std::filesystem::path& dir, const std::string& options = "") {
+  std::filesystem::remove_all(dir);
+  return run("compare " + kSource + "/scenes/" + scene + " --quiet --out " + dir.string() + options);
+}
+nlohmann::json comparison(const std::filesystem::path& dir) {
+  return nlohmann::json::parse(read_all(dir / "compare.json"));
+}
+
 TEST(BulletEngineRegression, TwoRunsGiveIdenticalResults) {
   const auto base = std::filesystem::temp_directory_path() / "quakerail-bullet-determinism";
   std::filesystem::remove_all(base);
@@ -55,15 +65,12 @@ TEST(BulletEngineRegression, TwoRunsGiveIdenticalResults) {
 
 TEST(BulletEngineRegression, CompareWritesBothRunsAndTheComparison) {
   const auto dir = std::filesystem::temp_directory_path() / "quakerail-compare";
-  std::filesystem::remove_all(dir);
-  ASSERT_EQ(run("compare " + kSource + "/scenes/low-amplitude.xml --quiet --out " + dir.string() +
-                " --set solver.duration=0.6s --set output.rate=500Hz"),
-            0);
+  ASSERT_EQ(compare("low-amplitude.xml", dir, " --set solver.duration=0.6s --set output.rate=500Hz"), 0);
   for (const char* solver : {"modal", "bullet"}) {
     const auto summary = nlohmann::json::parse(read_all(dir / solver / "summary.json"));
     EXPECT_EQ(summary["status"], "completed") << solver;
   }
-  const auto cmp = nlohmann::json::parse(read_all(dir / "compare.json"));
+  const auto cmp = comparison(dir);
   EXPECT_EQ(cmp["reference"], "modal");
   EXPECT_EQ(cmp["compared"], "bullet");
   EXPECT_TRUE(cmp["first_derailment_s"]["modal"].is_null());
@@ -87,11 +94,8 @@ TEST(BulletEngineRegression, CompareWritesBothRunsAndTheComparison) {
 // derailment times within 0.05 s.
 TEST(BulletEngineRegression, PaperExcitationAgreesWithTheModalSolverUntilDerailment) {
   const auto dir = std::filesystem::temp_directory_path() / "quakerail-compare-paper";
-  std::filesystem::remove_all(dir);
-  ASSERT_EQ(run("compare " + kSource + "/scenes/paper-excitation-stiff.xml --quiet --out " + dir.string() +
-                " --set solver.duration=1.8s"),
-            0);
-  const auto cmp = nlohmann::json::parse(read_all(dir / "compare.json"));
+  ASSERT_EQ(compare("paper-excitation-stiff.xml", dir, " --set solver.duration=1.8s"), 0);
+  const auto cmp = comparison(dir);
   ASSERT_TRUE(cmp["first_derailment_s"]["modal"].is_number());
   ASSERT_TRUE(cmp["first_derailment_s"]["bullet"].is_number());
   EXPECT_LT(std::abs(cmp["derailment_time_difference_s"].get<double>()), 0.05);
@@ -111,9 +115,8 @@ TEST(BulletEngineRegression, PaperExcitationAgreesWithTheModalSolverUntilDerailm
 // (v + a·dt/2) brought its vertical NRMS here from 7.0 % to 1.4 %.
 TEST(BulletEngineRegression, LowAmplitudeAgreesWithTheModalSolver) {
   const auto dir = std::filesystem::temp_directory_path() / "quakerail-compare-low";
-  std::filesystem::remove_all(dir);
-  ASSERT_EQ(run("compare " + kSource + "/scenes/low-amplitude.xml --quiet --out " + dir.string()), 0);
-  const auto cmp = nlohmann::json::parse(read_all(dir / "compare.json"));
+  ASSERT_EQ(compare("low-amplitude.xml", dir), 0);
+  const auto cmp = comparison(dir);
   EXPECT_TRUE(cmp["first_derailment_s"]["modal"].is_null());
   EXPECT_TRUE(cmp["first_derailment_s"]["bullet"].is_null());
   const double lateral = cmp["worst_nrms"]["lateral"].get<double>(), vertical = cmp["worst_nrms"]["vertical"].get<double>();
@@ -142,11 +145,8 @@ TEST(BulletEngineRegression, LowAmplitudeAgreesWithTheModalSolver) {
 // Measured at Δt = 5e-5 s, 2 s: 0.04 % and 0.05 %.
 TEST(BulletEngineRegression, BothSolversIntegrateTheSameRotations) {
   const auto dir = std::filesystem::temp_directory_path() / "quakerail-compare-rotations";
-  std::filesystem::remove_all(dir);
-  ASSERT_EQ(run("compare " + kSource + "/scenes/low-amplitude.xml --quiet --out " + dir.string() +
-                " --set solver.duration=2s --set solver.time-step=5e-5s"),
-            0);
-  const auto cmp = nlohmann::json::parse(read_all(dir / "compare.json"));
+  ASSERT_EQ(compare("low-amplitude.xml", dir, " --set solver.duration=2s --set solver.time-step=5e-5s"), 0);
+  const auto cmp = comparison(dir);
   int checked = 0;
   for (const auto& c : cmp["channels"]) {
     const std::string name = c["channel"];
@@ -171,10 +171,7 @@ TEST(BulletEngineRegression, UnknownSolverIsBadInput) {
 // car on the girder from 0.84 s. Bounds as BulletStructure.GirderCrossing…
 TEST(BulletEngineRegression, CompareOnAFlexibleStructure) {
   const auto dir = std::filesystem::temp_directory_path() / "quakerail-compare-bridge";
-  std::filesystem::remove_all(dir);
-  ASSERT_EQ(run("compare " + kSource + "/scenes/bridge-resonance.xml --quiet --out " + dir.string() +
-                " --set solver.duration=1.6s"),
-            0);
+  ASSERT_EQ(compare("bridge-resonance.xml", dir, " --set solver.duration=1.6s"), 0);
   for (const char* solver : {"modal", "bullet"}) {
     const auto summary = nlohmann::json::parse(read_all(dir / solver / "summary.json"));
     EXPECT_EQ(summary["status"], "completed") << solver;
@@ -183,7 +180,7 @@ TEST(BulletEngineRegression, CompareOnAFlexibleStructure) {
     const std::string header = read_all(dir / solver / "timeseries.csv").substr(0, 100000);
     EXPECT_NE(header.find("structure.midspan.uz"), std::string::npos) << solver;
   }
-  const auto cmp = nlohmann::json::parse(read_all(dir / "compare.json"));
+  const auto cmp = comparison(dir);
   const double structure = cmp["worst_nrms"]["structure_vertical"].get<double>();
   const double wheels = cmp["worst_nrms"]["wheel_vertical_force"].get<double>();
   std::printf("bridge-resonance, 1.6 s: NRMS midspan uz %.2e, worst wheel vertical force %.4f\n", structure, wheels);
