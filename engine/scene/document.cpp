@@ -115,22 +115,7 @@ struct PathStep {
 
 void apply_override(RawNode& root, const Override& o) {
   const SourceLocation where{"--set " + o.path, 0};
-  std::vector<std::string> parts;
-  {
-    std::string current;
-    int bracket = 0;
-    for (char c : o.path) {
-      if (c == '[') ++bracket;
-      if (c == ']') --bracket;
-      if (c == '.' && bracket == 0) {
-        parts.push_back(current);
-        current.clear();
-      } else {
-        current += c;
-      }
-    }
-    parts.push_back(current);
-  }
+  const std::vector<std::string> parts = split_override_path(o.path);
   if (parts.size() < 2)
     throw InputError(where, "path '" + o.path +
                                 "' names no attribute: expected ELEMENT.….ATTRIBUTE, e.g. "
@@ -386,6 +371,24 @@ std::vector<const Node*> Node::children(std::string_view e) const {
 }
 
 // --- entry points --------------------------------------------------------------
+
+std::vector<std::string> split_override_path(std::string_view path) {
+  std::vector<std::string> parts;
+  std::string current;
+  int bracket = 0;
+  for (char c : path) {
+    if (c == '[') ++bracket;
+    if (c == ']') --bracket;
+    if (c == '.' && bracket == 0) {
+      parts.push_back(current);
+      current.clear();
+    } else {
+      current += c;
+    }
+  }
+  parts.push_back(current);
+  return parts;
+}
 
 Override parse_override(std::string_view text) {
   const auto eq = text.find('=');

@@ -67,6 +67,10 @@ struct Override {
 };
 /// Parses "PATH=VALUE"; throws InputError.
 Override parse_override(std::string_view text);
+/// Splits an override path at the dots outside selectors
+/// ("car[2].bogie.kz" → car[2], bogie, kz). A valid path has at least two
+/// parts (an element and its attribute); the caller reports where it came from.
+std::vector<std::string> split_override_path(std::string_view path);
 
 /// Reads, includes, applies overrides, validates and converts to SI.
 /// Throws InputError for any problem in the input.

@@ -127,20 +127,7 @@ std::vector<ElementSpec> build_schema() {
 
 // Scene path → the scene attribute it names (for its type and unit).
 const AttributeSpec& target_attribute(const std::string& path, const scene::Node& node, std::string_view attribute) {
-  std::vector<std::string> parts;
-  std::string current;
-  int bracket = 0;
-  for (char c : path) {
-    if (c == '[') ++bracket;
-    if (c == ']') --bracket;
-    if (c == '.' && bracket == 0) {
-      parts.push_back(current);
-      current.clear();
-    } else {
-      current += c;
-    }
-  }
-  parts.push_back(current);
+  const std::vector<std::string> parts = scene::split_override_path(path);
   if (parts.size() < 2)
     throw node.error(attribute, "path '" + path + "' names no attribute: expected ELEMENT.….ATTRIBUTE, e.g. "
                                 "excitation.lateral.sine.amplitude");
