@@ -121,7 +121,7 @@ def mark_events(ax, events, subject):
         if kind in UNMARKED_EVENTS:
             continue
         wheel = f"car{e['car']}.wheelset{e['wheelset']}.{e['wheel']}"
-        point = f"car{e['car']}.carbody.{e['wheel']}"
+        point = f"car{e['car']}.carbody.{e.get('body') or e['wheel']}"  # runs before the body column: in wheel
         if subject in (wheel, point):
             times.setdefault(f"event: {kind}", []).append(e["time"])
     for label, ts in times.items():
@@ -333,11 +333,11 @@ def write_report(run_dir, out, report, summary, events):
     parts.append("</table><h2>Events</h2>")
     parts.append(f"<p>{len(shown)} event(s)" + (f"; {hidden} flange-contact start/end events not listed" if hidden else "")
                  + ".</p><table><tr><th>time [s]</th><th>kind</th><th>car</th><th>wheelset</th><th>wheel</th>"
-                 "<th>side</th><th>value</th><th>unit</th></tr>")
+                 "<th>side</th><th>body</th><th>surface</th><th>value</th><th>unit</th></tr>")
     for ev in shown:
         parts.append("<tr>" + "".join(f"<td>{e(str(x))}</td>" for x in (
             f"{ev['time']:.4f}", ev["kind"], ev["car"], ev["wheelset"], ev["wheel"], ev["side"],
-            ev.get("value", ""), ev.get("unit", ""))) + "</tr>")
+            ev.get("body", ""), ev.get("surface", ""), ev.get("value", ""), ev.get("unit", ""))) + "</tr>")
     parts.append("</table>")
     keyframes_path = os.path.join(out, "keyframes.json")
     if os.path.isfile(keyframes_path):

@@ -82,14 +82,20 @@ void print_summary(const std::string& out, const solver::Simulation& simulation,
   constexpr int kShown = 20;
   int listed = 0, more = 0;
   for (const auto& e : simulation.events()) {
-    if (e.kind == "flange-contact" || e.kind == "flange-contact-end" || e.kind == "wheel-landing") continue;
+    using solver::EventKind;
+    if (e.kind == EventKind::FlangeContact || e.kind == EventKind::FlangeContactEnd || e.kind == EventKind::WheelLanding)
+      continue;
     if (listed == kShown) {
       ++more;
       continue;
     }
     ++listed;
-    std::cout << "  t = " << e.time << " s  " << e.kind << "  car " << e.car << " wheelset " << e.wheelset << " "
-              << e.wheel << (e.side.empty() ? "" : " (" + e.side + " side)") << "\n";
+    std::cout << "  t = " << e.time << " s  " << to_string(e.kind) << "  car " << e.car;
+    if (e.body.empty())
+      std::cout << " wheelset " << e.wheelset << " " << e.wheel << (e.side.empty() ? "" : " (" + e.side + " side)");
+    else
+      std::cout << " " << e.body << " on " << e.surface;
+    std::cout << "\n";
   }
   if (more > 0) std::cout << "  … and " << more << " more events in " << out << "/events.csv\n";
 }

@@ -314,7 +314,8 @@ solver::StepReport BulletEngine::step(State& state, Scratch& scratch) {
   }
   if (m.small_angle) m.world.integrate_angles(state, dt);
   else m.world.project_wheelsets();
-  state.time += dt;
+  ++state.steps;
+  state.time = static_cast<double>(state.steps) * dt;  // t = n·Δt exactly, not a sum of steps
   m.world.read_state(state);
   state.acceleration = (state.velocity - m.previous_velocity) / dt;
   pipeline::commit_element_history(state, scratch);

@@ -14,7 +14,7 @@ bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-double first_time(const std::vector<solver::Event>& events, const std::string& kind) {
+double first_time(const std::vector<solver::Event>& events, solver::EventKind kind) {
   for (const auto& e : events)
     if (e.kind == kind) return e.time;
   return -1.0;
@@ -87,9 +87,10 @@ Comparison compare_runs(const solver::Simulation& a, const solver::Simulation& b
     if (n_after > 0 && hi_after - lo_after > still) d.nrms_after = std::sqrt(sum_after / n_after) / (hi_after - lo_after);
     c.channels.push_back(d);
   }
-  for (const char* kind : {"flange-contact", "wheel-lift", "derailment", "touch-down", "body-contact",
-                           "body-contact-peak"})
-    c.events.push_back({kind, first_time(a.events(), kind), first_time(b.events(), kind)});
+  using solver::EventKind;
+  for (const EventKind kind : {EventKind::FlangeContact, EventKind::WheelLift, EventKind::Derailment,
+                               EventKind::TouchDown, EventKind::BodyContact, EventKind::BodyContactPeak})
+    c.events.push_back({std::string(to_string(kind)), first_time(a.events(), kind), first_time(b.events(), kind)});
   return c;
 }
 

@@ -73,7 +73,12 @@ void NewmarkEngine::start(State& state, pipeline::Scratch& scratch) {
 StepReport NewmarkEngine::step(State& state, pipeline::Scratch& scratch) {
   state_ = &state;
   scratch_ = &scratch;
-  return integrator_.step(state.time, state.position, state.velocity, state.acceleration, force_, commit_);
+  const StepReport report =
+      integrator_.step(state.time, state.position, state.velocity, state.acceleration, force_, commit_);
+  // t = n·Δt exactly: the integrator's sum of (sub)steps drifts in the last digits.
+  ++state.steps;
+  state.time = static_cast<double>(state.steps) * model_.solver.time_step;
+  return report;
 }
 
 void NewmarkEngine::save(CheckpointWriter& out, const State&) const { integrator_.save(out); }

@@ -19,7 +19,7 @@ using nlohmann::json;
 const solver::Event* first_derailment(const std::vector<solver::Event>& events) {
   const solver::Event* first = nullptr;
   for (const auto& e : events) {
-    if (e.kind != "derailment") continue;
+    if (e.kind != solver::EventKind::Derailment) continue;
     const bool same_wheelset_as_first =
         first && first->time == e.time && first->car == e.car && first->wheelset == e.wheelset;
     if (!first || (same_wheelset_as_first && e.side == "field")) first = &e;
@@ -62,8 +62,9 @@ std::string summary_json(const solver::Simulation& sim, const solver::RunResult&
               {"real_time_factor", r.wall_time > 0 ? r.simulated_time / r.wall_time : 0.0}};
   json events = json::array();
   for (const auto& e : sim.events())
-    events.push_back({{"time_s", e.time}, {"kind", e.kind}, {"car", e.car}, {"wheelset", e.wheelset},
-                      {"wheel", e.wheel}, {"side", e.side}, {"value", e.value}, {"unit", e.unit}});
+    events.push_back({{"time_s", e.time}, {"kind", to_string(e.kind)}, {"car", e.car}, {"wheelset", e.wheelset},
+                      {"wheel", e.wheel}, {"side", e.side}, {"body", e.body}, {"surface", e.surface},
+                      {"value", e.value}, {"unit", e.unit}});
   json first = nullptr;
   if (const solver::Event* e = first_derailment(sim.events()))
     first = {{"time_s", e->time}, {"car", e->car}, {"wheelset", e->wheelset}, {"wheel", e->wheel}, {"side", e->side}};
@@ -159,11 +160,11 @@ void write_run_directory(const std::string& directory, const solver::Simulation&
   fs::remove(fs::path(directory) / "summary.json", ignore);
   sim.history().write_csv((fs::path(directory) / "timeseries.csv").string());
   std::ostringstream ev;
-  ev << "time [s],kind,car,wheelset,wheel,side,value,unit\n";
+  ev << "time [s],kind,car,wheelset,wheel,side,body,surface,value,unit\n";
   ev.precision(9);
   for (const auto& e : sim.events())
-    ev << e.time << "," << e.kind << "," << e.car << "," << e.wheelset << "," << e.wheel << "," << e.side << ","
-       << e.value << "," << e.unit << "\n";
+    ev << e.time << "," << to_string(e.kind) << "," << e.car << "," << e.wheelset << "," << e.wheel << "," << e.side
+       << "," << e.body << "," << e.surface << "," << e.value << "," << e.unit << "\n";
   write_file_atomically((fs::path(directory) / "events.csv").string(), ev.str());
   // The flexible structure's drawing before render.json, which names it (a
   // rigid run's directory keeps none from an earlier run).

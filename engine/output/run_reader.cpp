@@ -217,14 +217,33 @@ RunRecording read_run(const std::string& directory) {
     }
   }
 
-  // events.csv: time [s],kind,car,wheelset,wheel,side,value,unit
+  // events.csv, columns by name: time [s],kind,car,wheelset,wheel,side,body,surface,value,unit
+  // (body and surface are absent from runs written before they were added).
   std::ifstream events(dir / "events.csv");
-  if (events && std::getline(events, line))
+  if (events && std::getline(events, line)) {
+    const std::vector<std::string> header = split(line, ',');
+    auto column = [&](const char* name) {
+      const auto it = std::find(header.begin(), header.end(), name);
+      return it == header.end() ? -1 : static_cast<int>(it - header.begin());
+    };
+    const int time = column("time [s]"), kind = column("kind"), car = column("car"), wheelset = column("wheelset"),
+              wheel = column("wheel"), side = column("side"), body = column("body"), surface = column("surface");
+    for (int required : {time, kind, car, wheelset, wheel, side})
+      if (required < 0)
+        throw InputError({(dir / "events.csv").string(), 1},
+                         "expected the columns time [s], kind, car, wheelset, wheel, side, found '" + line + "'");
+    int number = 1;
     while (std::getline(events, line)) {
+      ++number;
       const auto f = split(line, ',');
-      if (f.size() < 6) continue;
-      run.events.push_back({std::strtod(f[0].c_str(), nullptr), f[1], f[2], f[3], f[4], f[5]});
+      if (f.size() != header.size())
+        throw InputError({(dir / "events.csv").string(), number}, "expected " + std::to_string(header.size()) +
+                                                                      " fields, found " + std::to_string(f.size()));
+      auto field = [&](int c) { return c >= 0 ? f[static_cast<std::size_t>(c)] : std::string(); };
+      run.events.push_back({std::strtod(f[static_cast<std::size_t>(time)].c_str(), nullptr), field(kind), field(car),
+                            field(wheelset), field(wheel), field(side), field(body), field(surface)});
     }
+  }
   return run;
 }
 

@@ -17,9 +17,11 @@
 
 namespace quakerail::output {
 
+/// One row of events.csv, as written (solver::Event).
 struct RunEvent {
   double time = 0.0;  ///< s
   std::string kind, car, wheelset, wheel, side;
+  std::string body, surface;  ///< a body's event: the censor point or body, and what it met
 };
 
 /// A body of the recorded train and its time-series columns (−1: not a DOF).

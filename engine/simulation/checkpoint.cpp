@@ -29,7 +29,7 @@ namespace {
 constexpr char kMagic[8] = {'Q', 'R', 'A', 'I', 'L', 'C', 'K', 'P'};
 // 2: the solver named in the payload, the Bullet engine's own state, the
 // mesh collisions' event records.
-constexpr std::uint32_t kVersion = 3;  // 3: the engine saves its own state (the Newmark Jacobian with it)
+constexpr std::uint32_t kVersion = 4;  // 3: the engine saves its own state; 4: events name a body and a surface
 constexpr std::uint32_t kByteOrder = 0x01020304;  // read back differently on another byte order
 
 std::uint64_t fnv1a(const char* data, std::size_t size, std::uint64_t h = 1469598103934665603ull) {
@@ -148,11 +148,13 @@ struct CheckpointAccess {
     w.size(sim.events_.size());
     for (const Event& e : sim.events_) {
       w.pod(e.time);
-      w.str(e.kind);
+      w.pod(static_cast<std::int32_t>(e.kind));
       w.pod(static_cast<std::int32_t>(e.car));
       w.pod(static_cast<std::int32_t>(e.wheelset));
       w.str(e.wheel);
       w.str(e.side);
+      w.str(e.body);
+      w.str(e.surface);
       w.pod(e.value);
       w.str(e.unit);
     }
@@ -237,11 +239,15 @@ struct CheckpointAccess {
     for (std::size_t i = 0; i < events; ++i) {
       Event e;
       e.time = r.pod<double>("an event time");
-      e.kind = r.str("an event kind");
+      const std::int32_t kind = r.pod<std::int32_t>("an event kind");
+      if (kind < 0 || kind > static_cast<std::int32_t>(EventKind::BodyCollisionEnd)) r.damaged("an unknown event kind");
+      e.kind = static_cast<EventKind>(kind);
       e.car = r.pod<std::int32_t>("an event car");
       e.wheelset = r.pod<std::int32_t>("an event wheelset");
       e.wheel = r.str("an event wheel");
       e.side = r.str("an event side");
+      e.body = r.str("an event body");
+      e.surface = r.str("an event surface");
       e.value = r.pod<double>("an event value");
       e.unit = r.str("an event unit");
       sim.events_.push_back(std::move(e));

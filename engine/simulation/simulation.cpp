@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ostream>
 #include <stdexcept>
 #include <string>
 
@@ -29,6 +30,27 @@ double ground_power(const Model& m, double t, const Eigen::VectorXd& v) {
 }
 
 }  // namespace
+
+std::string_view to_string(EventKind kind) {
+  switch (kind) {
+    case EventKind::FlangeContact: return "flange-contact";
+    case EventKind::FlangeContactEnd: return "flange-contact-end";
+    case EventKind::WheelLift: return "wheel-lift";
+    case EventKind::WheelLanding: return "wheel-landing";
+    case EventKind::Derailment: return "derailment";
+    case EventKind::TouchDown: return "touch-down";
+    case EventKind::ReRailing: return "re-railing";
+    case EventKind::BodyContact: return "body-contact";
+    case EventKind::BodyContactPeak: return "body-contact-peak";
+    case EventKind::BodyContactEnd: return "body-contact-end";
+    case EventKind::BodyCollision: return "body-collision";
+    case EventKind::BodyCollisionPeak: return "body-collision-peak";
+    case EventKind::BodyCollisionEnd: return "body-collision-end";
+  }
+  return "";
+}
+
+std::ostream& operator<<(std::ostream& out, EventKind kind) { return out << to_string(kind); }
 
 bool Simulation::runaway_energy(double power_before, RunResult& result) {
   // Energy conservation bounds the relative motion's kinetic energy by what can
@@ -78,7 +100,10 @@ Simulation::Simulation(const Model& model) : model_(model), scratch_(model), eng
   steps_per_sample_ = std::max(1L, std::lround(1.0 / (model.output.rate * model.solver.time_step)));
   const double sample_period = steps_per_sample_ * model.solver.time_step;
   const size_t rows = static_cast<size_t>(std::floor(model.solver.duration / sample_period + 1e-9)) + 2;
-  history_ = solver::TimeHistory(make_channels(), rows);
+  channel_table_ = make_channel_table();
+  std::vector<solver::Channel> channels;
+  for (const RecordedChannel& c : channel_table_) channels.push_back(c.channel);
+  history_ = solver::TimeHistory(std::move(channels), rows);
   events_.reserve(4096);
   if (model.body_contact) body_contact_monitor_ = bodycontact::ContactMonitor(model.body_contact->points.size());
   collision_records_.assign(scratch_.collision_force.size(), CollisionRecord{});
@@ -138,187 +163,31 @@ void Simulation::settle_on_structure() {
   }
 }
 
-std::vector<solver::Channel> Simulation::make_channels() const {
-  std::vector<solver::Channel> c{{"time", "s"}};
-  const auto& train = model_.train;
-  if (train.has_speed_ramp()) {
-    c.push_back({"train.speed", "m/s"});
-    c.push_back({"train.distance", "m"});
-  }
-  if (model_.output.ground) {
-    c.push_back({"ground.lateral-acceleration", "m/s^2"});
-    c.push_back({"ground.vertical-acceleration", "m/s^2"});
-  }
-  if (model_.output.bodies)
-    for (int i = 0; i < train.dof_count; ++i) c.push_back({train.dof_names[i], train.dof_units[i]});
-  if (model_.output.wheels)
-    for (const auto& w : train.wheels) {
-      c.push_back({w.name + ".d_y", "m"});
-      c.push_back({w.name + ".delta_z", "m"});
-      c.push_back({w.name + ".lift", "m"});
-      c.push_back({w.name + ".normal-force", "N"});
-      c.push_back({w.name + ".lateral-force", "N"});
-      c.push_back({w.name + ".vertical-force", "N"});
-      c.push_back({w.name + ".derailment-coefficient", "1"});
-      c.push_back({w.name + ".unloading-ratio", "1"});
-      c.push_back({w.name + ".state", "code"});
-    }
-  if (model_.output.wheels && model_.track.has_fastener())
-    for (const auto& w : train.wheels) {
-      c.push_back({w.name + ".fastener-y", "m"});
-      c.push_back({w.name + ".fastener-z", "m"});
-    }
-  if (model_.output.solver) c.push_back({"solver.iterations", "1"});
-  if (model_.structure && model_.output.structure) {
-    const auto& st = *model_.structure;
-    for (int k = 0; k < st.mode_count(); ++k) c.push_back({"structure.q" + std::to_string(k + 1), "kg^0.5*m"});
-    for (const auto& mon : st.monitors)
-      for (const char* q : {".uy", ".uz"}) c.push_back({"structure." + mon.name + q, "m"});
-    for (const auto& mon : st.monitors)
-      for (const char* q : {".ay", ".az"}) c.push_back({"structure." + mon.name + q, "m/s^2"});
-    for (const auto& sp : st.springs) {
-      c.push_back({"structure." + sp.name + ".deformation", "m"});
-      c.push_back({"structure." + sp.name + ".force", "N"});
-    }
-    for (const auto& w : train.wheels) {
-      c.push_back({w.name + ".rail-y", "m"});
-      c.push_back({w.name + ".rail-z", "m"});
-    }
-  }
-  // Car body – structure contact: δ_C, F_C and the surface in contact per censor point.
-  if (model_.body_contact) {
-    for (const auto& p : model_.body_contact->points) {
-      c.push_back({p.name + ".delta", "m"});
-      c.push_back({p.name + ".contact-force", "N"});
-      c.push_back({p.name + ".contact-state", "code"});
-    }
-    for (const auto& s : model_.body_contact->surfaces) {
-      c.push_back({"structure." + s.name + ".reaction-y", "N"});
-      c.push_back({"structure." + s.name + ".reaction-z", "N"});
-    }
-  }
-  // Bullet mesh collisions: normal force and penetration per body with a
-  // shape, the largest over the steps since the previous sample.
-  if (!scratch_.collision_force.empty())
-    for (const auto& b : train.bodies) {
-      if (b.kind == vehicle::BodyKind::Wheelset) continue;
-      c.push_back({b.name + ".collision-force", "N"});
-      c.push_back({b.name + ".collision-penetration", "m"});
-    }
-  return c;
-}
-
-void Simulation::record() {
-  double* row = history_.append_row();
-  if (!row) return;
-  int i = 0;
-  row[i++] = state_.time;
-  if (model_.train.has_speed_ramp()) {
-    row[i++] = model_.train.speed_at(state_.time);
-    row[i++] = model_.train.distance(state_.time);
-  }
-  if (model_.output.ground) {
-    row[i++] = scratch_.ground_lateral;
-    row[i++] = scratch_.ground_vertical;
-  }
-  if (model_.output.bodies)
-    for (int d = 0; d < model_.train.dof_count; ++d) row[i++] = state_.position[d];
-  if (model_.output.wheels)
-    for (size_t w = 0; w < scratch_.wheels.size(); ++w) {
-      const pipeline::WheelResult& r = scratch_.wheels[w];
-      const WheelState& ws = state_.wheels[w];
-      row[i++] = r.kinematics.d_y;
-      row[i++] = r.forces.vertical_approach;
-      row[i++] = r.lift;
-      row[i++] = r.forces.normal_force[0] + r.forces.normal_force[1];
-      row[i++] = r.forces.rail_lateral_force;
-      row[i++] = r.forces.rail_vertical_force;
-      row[i++] = r.derailment_coefficient;
-      row[i++] = r.unloading_ratio;
-      // 0 on rail, 1 flange contact, 2 lifted, 3 derailed (field), 4 derailed (gauge)
-      row[i++] = ws.mode == WheelMode::DerailedField ? 3 : ws.mode == WheelMode::DerailedGauge ? 4
-                 : ws.lifted ? 2 : ws.flange_contact ? 1 : 0;
-    }
-  if (model_.output.wheels && model_.track.has_fastener())
-    for (size_t w = 0; w < scratch_.wheels.size(); ++w) {
-      // The rail head on its fastening under this wheel (field-positive in the law).
-      const contact::WheelRailForces& f = scratch_.wheels[w].forces;
-      row[i++] = model_.train.wheels[w].side * f.rail_deflection_lateral;
-      row[i++] = f.rail_deflection_vertical;
-    }
-  if (model_.output.solver) row[i++] = last_iterations_;
-  if (model_.structure && model_.output.structure) {
-    const auto& st = *model_.structure;
-    const int nt = model_.train.dof_count, m = st.mode_count();
-    for (int k = 0; k < m; ++k) row[i++] = state_.position[nt + k];
-    const auto q = state_.position.tail(m), qa = state_.acceleration.tail(m);
-    for (const auto& mon : st.monitors) {
-      const auto phi = st.basis.node_shapes(mon.node_index);
-      row[i++] = phi.row(1).dot(q);
-      row[i++] = phi.row(2).dot(q);
-    }
-    for (const auto& mon : st.monitors) {
-      const auto phi = st.basis.node_shapes(mon.node_index);
-      row[i++] = phi.row(1).dot(qa);
-      row[i++] = phi.row(2).dot(qa);
-    }
-    for (size_t k = 0; k < st.springs.size(); ++k) {
-      row[i++] = scratch_.spring_deformation[k];
-      row[i++] = scratch_.spring_force[k];
-    }
-    for (const pipeline::WheelResult& r : scratch_.wheels) {
-      row[i++] = r.rail_lateral;
-      row[i++] = r.rail_vertical;
-    }
-  }
-  if (model_.body_contact) {
-    // contact-state: 0 free, k = in contact with the k-th contact surface (1-based)
-    for (const auto& r : scratch_.body_contact.points) {
-      row[i++] = r.delta;
-      row[i++] = r.force;
-      row[i++] = r.surface + 1;
-    }
-    for (const auto& reaction : scratch_.body_contact.reactions) {
-      row[i++] = reaction.y();
-      row[i++] = reaction.z();
-    }
-  }
-  if (!scratch_.collision_force.empty())
-    for (size_t b = 0; b < model_.train.bodies.size(); ++b) {
-      if (model_.train.bodies[b].kind == vehicle::BodyKind::Wheelset) continue;
-      // The largest since the last sample: a collision may last one step only.
-      CollisionRecord& r = collision_records_[b];
-      row[i++] = r.sample_force;
-      row[i++] = r.sample_penetration;
-      r.sample_force = r.sample_penetration = 0.0;
-    }
-}
-
 void Simulation::update_events() {
   const double t = state_.time;
   for (size_t w = 0; w < scratch_.wheels.size(); ++w) {
     const vehicle::Wheel& wheel = model_.train.wheels[w];
     const pipeline::WheelResult& r = scratch_.wheels[w];
     WheelState& s = state_.wheels[w];
-    auto event = [&](const char* kind, const char* side, double value, const char* unit) {
+    auto event = [&](EventKind kind, const char* side, double value, const char* unit) {
       if (events_.size() < events_.capacity())
         events_.push_back({t, kind, wheel.car + 1, wheel.wheelset_in_car % 4 + 1, wheel.side > 0 ? "left" : "right",
-                           side, value, unit});
+                           side, "", "", value, unit});
     };
     if (s.mode == WheelMode::OnRail) {
       const bool flange = r.forces.flange_contact;
-      if (flange && !s.flange_contact) event("flange-contact", "", r.forces.normal_force[1], "N");
-      if (!flange && s.flange_contact) event("flange-contact-end", "", r.kinematics.d_y, "m");
+      if (flange && !s.flange_contact) event(EventKind::FlangeContact, "", r.forces.normal_force[1], "N");
+      if (!flange && s.flange_contact) event(EventKind::FlangeContactEnd, "", r.kinematics.d_y, "m");
       s.flange_contact = flange;
       if (!r.forces.in_contact) {
         if (s.contact_lost_since < 0) s.contact_lost_since = t;
         if (!s.lifted && t - s.contact_lost_since >= kLiftDebounce) {
           s.lifted = true;
-          event("wheel-lift", "", r.kinematics.d_y, "m");
+          event(EventKind::WheelLift, "", r.kinematics.d_y, "m");
           events_.back().time = s.contact_lost_since;
         }
       } else {
-        if (s.lifted) event("wheel-landing", "", r.forces.normal_force[0] + r.forces.normal_force[1], "N");
+        if (s.lifted) event(EventKind::WheelLanding, "", r.forces.normal_force[0] + r.forces.normal_force[1], "N");
         s.lifted = false;
         s.contact_lost_since = -1;
       }
@@ -329,14 +198,14 @@ void Simulation::update_events() {
         s.flange_contact = false;
         s.touched_down = false;
         s.track_contact = false;
-        event("derailment", field ? "field" : "gauge", d_y, "m");
+        event(EventKind::Derailment, field ? "field" : "gauge", d_y, "m");
       }
     } else {
       const char* side = s.mode == WheelMode::DerailedField ? "field" : "gauge";
       const bool contact = r.on_track_structure;
       if (contact && !s.track_contact && !s.touched_down) {
         s.touched_down = true;
-        event("touch-down", side, r.forces.vertical, "N");
+        event(EventKind::TouchDown, side, r.forces.vertical, "N");
       }
       s.track_contact = contact;
       // Back over the rail head and not below its top: the wheel runs on the rail again.
@@ -346,7 +215,7 @@ void Simulation::update_events() {
         s.mode = WheelMode::OnRail;
         s.lifted = false;
         s.contact_lost_since = -1;
-        event("re-railing", side, d_y, "m");
+        event(EventKind::ReRailing, side, d_y, "m");
       }
     }
   }
@@ -363,11 +232,13 @@ void Simulation::update_body_contact_events() {
     const auto& record = body_contact_monitor_.records()[p];
     const std::string& surface = surfaces[record.surface].name;
     if (change == bodycontact::ContactMonitor::Change::Start) {
-      events_.push_back({state_.time, "body-contact", points[p].car + 1, 0, points[p].label, surface, r.delta, "m"});
+      events_.push_back({state_.time, EventKind::BodyContact, points[p].car + 1, 0, "", "", points[p].label, surface,
+                         r.delta, "m"});
     } else {
-      events_.push_back({record.peak_time, "body-contact-peak", points[p].car + 1, 0, points[p].label, surface,
-                         record.peak_force, "N"});
-      events_.push_back({state_.time, "body-contact-end", points[p].car + 1, 0, points[p].label, surface, 0.0, "m"});
+      events_.push_back({record.peak_time, EventKind::BodyContactPeak, points[p].car + 1, 0, "", "", points[p].label,
+                         surface, record.peak_force, "N"});
+      events_.push_back({state_.time, EventKind::BodyContactEnd, points[p].car + 1, 0, "", "", points[p].label, surface,
+                         0.0, "m"});
     }
   }
 }
@@ -387,7 +258,7 @@ void Simulation::update_collision_events() {
         r.mesh = scratch_.collision_mesh[b];
         r.peak_force = 0.0;
         if (events_.size() < events_.capacity())
-          events_.push_back({state_.time, "body-collision", body.car + 1, 0, body.name,
+          events_.push_back({state_.time, EventKind::BodyCollision, body.car + 1, 0, "", "", body.name,
                              r.mesh >= 0 ? collision_mesh_names_[r.mesh] : "", force, "N"});
       }
       if (force > r.peak_force) {
@@ -399,8 +270,9 @@ void Simulation::update_collision_events() {
       static const std::string kNoMesh;
       const std::string& mesh = r.mesh >= 0 ? collision_mesh_names_[r.mesh] : kNoMesh;
       if (events_.size() + 2 <= events_.capacity()) {
-        events_.push_back({r.peak_time, "body-collision-peak", body.car + 1, 0, body.name, mesh, r.peak_force, "N"});
-        events_.push_back({state_.time, "body-collision-end", body.car + 1, 0, body.name, mesh, 0.0, "N"});
+        events_.push_back(
+            {r.peak_time, EventKind::BodyCollisionPeak, body.car + 1, 0, "", "", body.name, mesh, r.peak_force, "N"});
+        events_.push_back({state_.time, EventKind::BodyCollisionEnd, body.car + 1, 0, "", "", body.name, mesh, 0.0, "N"});
       }
     }
   }
@@ -470,7 +342,6 @@ RunResult Simulation::run(const std::function<void(double)>& progress, double un
       break;
     }
     if (runaway_energy(power_before, result)) break;
-    ++state_.steps;
     update_events();
     update_body_contact_events();
     update_collision_events();

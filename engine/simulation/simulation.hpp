@@ -3,8 +3,10 @@
 // (docs/architecture.md "One pipeline", steps 1–8) — with the derailment state
 // machine, events and checks.
 #include <functional>
+#include <iosfwd>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "simulation/time_history.hpp"
@@ -15,18 +17,28 @@
 
 namespace quakerail::solver {
 
+/// What happened (events.csv's `kind`, docs/model.md §4).
+enum class EventKind {
+  FlangeContact, FlangeContactEnd, WheelLift, WheelLanding,  ///< a wheel on its rail
+  Derailment, TouchDown, ReRailing,                          ///< a wheel leaving, landing beside, regaining it
+  BodyContact, BodyContactPeak, BodyContactEnd,              ///< a censor point against a contact surface Γ
+  BodyCollision, BodyCollisionPeak, BodyCollisionEnd,        ///< a body's hull against a mesh (Bullet collisions)
+};
+/// The word events.csv uses: "flange-contact", "derailment", "body-contact-peak", …
+std::string_view to_string(EventKind kind);
+std::ostream& operator<<(std::ostream& out, EventKind kind);
+
 /// One event of a run (events.csv).
 struct Event {
-  double time = 0.0;
-  std::string kind;    ///< flange-contact, flange-contact-end, wheel-lift, wheel-landing, derailment, touch-down, re-railing,
-                       ///< body-contact, body-contact-end, body-contact-peak (censor point in `wheel`, surface in `side`),
-                       ///< body-collision, body-collision-peak, body-collision-end (Bullet mesh collisions: the
-                       ///< body's name in `wheel`, the collision mesh in `side`)
-  int car = 0;         ///< 1-based
-  int wheelset = 0;    ///< 1-based within the car
-  std::string wheel;   ///< left | right
-  std::string side;    ///< field | gauge (derailment, touch-down, re-railing)
-  double value = 0.0;  ///< d_y (m) for derailment and re-railing, force (N) for contacts
+  double time = 0.0;       ///< s
+  EventKind kind = EventKind::Derailment;
+  int car = 0;             ///< 1-based
+  int wheelset = 0;        ///< 1-based within the car; 0 for a body's event
+  std::string wheel;       ///< left | right (a wheel's event)
+  std::string side;        ///< field | gauge (derailment, touch-down, re-railing)
+  std::string body;        ///< body contact: the censor point (e.g. C3); body collision: the body
+  std::string surface;     ///< body contact: the contact surface Γ; body collision: the collision mesh
+  double value = 0.0;      ///< d_y (m) for derailment and re-railing, force (N) for contacts
   std::string unit;
 };
 
@@ -83,13 +95,21 @@ class Simulation {
   void update_body_contact_events();
   /// body-collision / -peak / -end events of the Bullet mesh collisions (bullet-collisions="meshes").
   void update_collision_events();
+  /// A recorded channel: its name and unit (timeseries.csv's header) and how
+  /// its value is read from the simulation at a sample (simulation/channels.cpp).
+  using Getter = std::function<double(const Simulation&)>;
+  struct RecordedChannel {
+    solver::Channel channel;
+    Getter value;
+  };
+  std::vector<RecordedChannel> make_channel_table() const;
   void record();
-  std::vector<solver::Channel> make_channels() const;
 
   const Model& model_;
   State state_;
   pipeline::Scratch scratch_;
   std::unique_ptr<StepEngine> engine_;  ///< Newmark or Bullet (solver/engines.hpp)
+  std::vector<RecordedChannel> channel_table_;
   solver::TimeHistory history_;
   std::vector<Event> events_;
   long steps_per_sample_ = 1;

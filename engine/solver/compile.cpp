@@ -3,6 +3,7 @@
 #include <deque>
 #include <filesystem>
 #include <mutex>
+#include <ostream>
 #include <stdexcept>
 
 #include "bodycontact/body_contact.hpp"
@@ -139,6 +140,8 @@ std::string_view to_string(BulletKinematics k) {
   return k == BulletKinematics::LargeRotation ? "large-rotation" : "small-angle";
 }
 std::string_view to_string(BulletCollisions c) { return c == BulletCollisions::Meshes ? "meshes" : "off"; }
+
+std::ostream& operator<<(std::ostream& out, Method method) { return out << to_string(method); }
 
 Method parse_method(std::string_view word) {
   if (word == "newmark" || word == "modal") return Method::Newmark;

@@ -1,6 +1,7 @@
 #pragma once
 // Model: everything compiled once from a scene and never changed during a
 // run (docs/design.md "Model, State, Scratch"). Many runs may share one Model.
+#include <iosfwd>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -63,6 +64,7 @@ enum class BulletCollisions { Off, Meshes };
 std::string_view to_string(Method method);
 std::string_view to_string(BulletKinematics kinematics);
 std::string_view to_string(BulletCollisions collisions);
+std::ostream& operator<<(std::ostream& out, Method method);
 /// A method from its scene word; "modal" is the Newmark method's former name,
 /// still read. Throws std::invalid_argument naming the words expected.
 Method parse_method(std::string_view word);

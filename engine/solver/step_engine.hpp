@@ -28,7 +28,8 @@ class StepEngine {
   /// state.acceleration and the force results in scratch (for events and the first sample).
   virtual void start(State& state, pipeline::Scratch& scratch) = 0;
   /// Advances the state by the model's time step (the train's DOF and, with a
-  /// flexible structure, its modal coordinates); scratch then holds the force
+  /// flexible structure, its modal coordinates) and counts it: state.steps
+  /// grows by one and state.time becomes steps·Δt. Scratch then holds the force
   /// results at the new state. Commits the force laws' and the structure's
   /// springs' history.
   virtual StepReport step(State& state, pipeline::Scratch& scratch) = 0;

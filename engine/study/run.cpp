@@ -61,7 +61,7 @@ RunRecord execute(const Study& study, const RunSpec& spec) {
       sim.stop_when([seen](const solver::Simulation& s) mutable {
         const auto& events = s.events();
         for (; seen < events.size(); ++seen)
-          if (events[seen].kind == "derailment") return true;
+          if (events[seen].kind == solver::EventKind::Derailment) return true;
         return false;
       });
     }

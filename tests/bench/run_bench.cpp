@@ -34,7 +34,7 @@ void run_scene(benchmark::State& state, const std::string& scene_file,
         steps += result.steps;
         iterations += result.iterations;
         subdivided += result.subdivided_steps;
-        for (const auto& e : simulation.events()) derailed = derailed || e.kind == "derailment";
+        for (const auto& e : simulation.events()) derailed = derailed || e.kind == quakerail::solver::EventKind::Derailment;
       });
   state.counters["simulated_s"] = duration;
   quakerail::bench::set_real_time_factors(state, times);

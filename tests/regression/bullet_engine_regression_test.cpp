@@ -225,8 +225,8 @@ TEST(BulletEngineRegression, LargeRollSceneRunsToCompletion) {
   ASSERT_EQ(result.status, qs::RunStatus::Completed) << result.message;
   int derailments = 0, touch_downs = 0;
   for (const auto& e : simulation.events()) {
-    derailments += e.kind == "derailment";
-    touch_downs += e.kind == "touch-down";
+    derailments += e.kind == quakerail::solver::EventKind::Derailment;
+    touch_downs += e.kind == quakerail::solver::EventKind::TouchDown;
   }
   EXPECT_EQ(derailments, 8);  // every wheel
   EXPECT_EQ(touch_downs, 8);  // and each lands on the track structure

@@ -115,7 +115,7 @@ TEST(BulletStructure, GirderCrossingAgreesWithTheModalSolver) {
   // The rails under the wheels follow the deck in the Bullet run too.
   EXPECT_GT(peak_abs(bullet, "car1.wheelset1.left.rail-z"), 0.005);
   for (const auto& e : c.events)
-    if (e.kind == "flange-contact") {
+    if (e.kind == "flange-contact") {  // a comparison's first events, by name
       ASSERT_GE(e.time_a, 0.0);
       EXPECT_NEAR(e.time_b, e.time_a, 1e-3);
     }

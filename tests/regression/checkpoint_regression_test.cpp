@@ -295,7 +295,7 @@ void expect_same_run(const quakerail::solver::Simulation& a, const quakerail::so
   for (size_t i = 0; i < a.events().size(); ++i) {
     const auto &x = a.events()[i], &y = b.events()[i];
     EXPECT_TRUE(x.time == y.time && x.kind == y.kind && x.car == y.car && x.wheelset == y.wheelset &&
-                x.wheel == y.wheel && x.side == y.side && x.value == y.value && x.unit == y.unit)
+                x.wheel == y.wheel && x.side == y.side && x.body == y.body && x.surface == y.surface && x.value == y.value && x.unit == y.unit)
         << "event " << i << ": " << x.kind << " at " << x.time << " s against " << y.kind << " at " << y.time << " s";
   }
   EXPECT_TRUE(a.state().position == b.state().position);
@@ -374,9 +374,9 @@ std::pair<double, double> longest_collision(const quakerail::solver::Simulation&
     since = -1;
   };
   for (const auto& e : sim.events()) {
-    if (e.wheel != "car1.carbody") continue;
-    if (e.kind == "body-collision") since = e.time;
-    if (e.kind == "body-collision-end") keep(e.time);
+    if (e.body != "car1.carbody") continue;
+    if (e.kind == quakerail::solver::EventKind::BodyCollision) since = e.time;
+    if (e.kind == quakerail::solver::EventKind::BodyCollisionEnd) keep(e.time);
   }
   keep(sim.state().time);
   return {start, end};

@@ -61,7 +61,7 @@ TEST(FastenerRegression, RailHeadsSitOnTheirSpringsUnderTheStaticLoad) {
 TEST(FastenerRegression, PaperExcitationOnFastenedRails) {
   auto first_derailment = [](const quakerail::solver::Simulation& s) {
     for (const auto& e : s.events())
-      if (e.kind == "derailment") return e.time;
+      if (e.kind == quakerail::solver::EventKind::Derailment) return e.time;
     return -1.0;
   };
   double deflection[2] = {0.0, 0.0};

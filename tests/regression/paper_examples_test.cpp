@@ -5,6 +5,7 @@
 // touch-down → car-body contact, and the contact summary in N and tonf.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -24,7 +25,16 @@ struct PaperRun {
   std::string output;  ///< stdout and stderr together
   json summary;
   std::vector<std::vector<std::string>> events;  ///< rows of events.csv without the header
+  int kind_column = -1, surface_column = -1;      ///< by the header's names
 };
+
+std::vector<std::string> csv_cells(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream in(line);
+  std::string cell;
+  while (std::getline(in, cell, ',')) cells.push_back(cell);
+  return cells;
+}
 
 PaperRun run_paper_scene(const std::string& scene) {
   const fs::path out = fs::temp_directory_path() / ("quakerail-paper-" + scene);
@@ -40,20 +50,23 @@ PaperRun run_paper_scene(const std::string& scene) {
   std::ifstream events(out / "events.csv");
   std::string line;
   std::getline(events, line);
-  while (std::getline(events, line)) {
-    std::vector<std::string> cells;
-    std::stringstream in(line);
-    std::string cell;
-    while (std::getline(in, cell, ',')) cells.push_back(cell);
-    r.events.push_back(cells);
+  const std::vector<std::string> header = csv_cells(line);
+  for (size_t c = 0; c < header.size(); ++c) {
+    if (header[c] == "kind") r.kind_column = static_cast<int>(c);
+    if (header[c] == "surface") r.surface_column = static_cast<int>(c);
   }
+  while (std::getline(events, line)) r.events.push_back(csv_cells(line));
   return r;
 }
 
 /// Time of the first event of `kind` (and surface, for body contacts), or −1.
-double first_event(const PaperRun& r, const std::string& kind, const std::string& side = "") {
+double first_event(const PaperRun& r, const std::string& kind, const std::string& surface = "") {
+  EXPECT_GE(r.kind_column, 0) << "events.csv has no column 'kind'";
+  EXPECT_GE(r.surface_column, 0) << "events.csv has no column 'surface'";
+  if (r.kind_column < 0 || r.surface_column < 0) return -1.0;
+  const auto k = static_cast<size_t>(r.kind_column), s = static_cast<size_t>(r.surface_column);
   for (const auto& e : r.events)
-    if (e.size() > 5 && e[1] == kind && (side.empty() || e[5] == side)) return std::stod(e[0]);
+    if (e.size() > std::max(k, s) && e[k] == kind && (surface.empty() || e[s] == surface)) return std::stod(e[0]);
   return -1.0;
 }
 

@@ -90,8 +90,8 @@ TEST(RunningStability, LowAmplitudeSceneDoesNotHuntAfterItsWaves) {
     ASSERT_EQ(r.status, qs::RunStatus::Completed) << r.message;
     int flange = 0, derailed = 0;
     for (const auto& e : sim.events()) {
-      if (e.kind == "flange-contact") ++flange;
-      if (e.kind == "derailment") ++derailed;
+      if (e.kind == quakerail::solver::EventKind::FlangeContact) ++flange;
+      if (e.kind == quakerail::solver::EventKind::Derailment) ++derailed;
     }
     EXPECT_EQ(flange, 0) << method;
     EXPECT_EQ(derailed, 0) << method;

@@ -189,7 +189,7 @@ TEST(StructureCoupling, PaperExcitationOnTheViaductDerails) {
   ASSERT_EQ(result.status, quakerail::solver::RunStatus::Completed) << result.message;
   double first = -1.0;
   for (const auto& e : simulation.events())
-    if (e.kind == "derailment" && first < 0) first = e.time;
+    if (e.kind == quakerail::solver::EventKind::Derailment && first < 0) first = e.time;
   const double rail_y = peak_abs(simulation, "car1.wheelset1.left.rail-y");
   const double deck_y = peak_abs(simulation, "structure.deck-block1.uy");
   std::printf("[coupling] viaduct: first derailment %.4f s, peak rail-y %.2f mm, deck block 1 uy %.2f mm\n", first,

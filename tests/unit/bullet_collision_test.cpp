@@ -105,10 +105,10 @@ WallRun push_at_wall(const std::string& collisions, double segment = 0.0) {
     if (cp >= 0) r.max_penetration = std::max(r.max_penetration, h.value(i, cp));
   }
   for (const auto& e : sim.events())
-    if (e.kind == "body-collision" && e.wheel == "car1.carbody") {
+    if (e.kind == quakerail::solver::EventKind::BodyCollision && e.body == "car1.carbody") {
       if (r.collision_events++ == 0) r.first_collision = e.time;
-      EXPECT_EQ(e.side, "right-wall");
-    } else if (e.kind == "body-collision-peak" && e.wheel == "car1.carbody") {
+      EXPECT_EQ(e.surface, "right-wall");
+    } else if (e.kind == quakerail::solver::EventKind::BodyCollisionPeak && e.body == "car1.carbody") {
       r.peak_event = std::max(r.peak_event, e.value);
     }
   return r;
@@ -182,7 +182,8 @@ void expect_identical_runs(const std::string& text_off, const std::string& text_
     if (b.channels()[c].name.find(".collision-") == std::string::npos) continue;
     for (size_t i = 0; i < b.rows(); ++i) EXPECT_EQ(b.value(i, static_cast<int>(c)), 0.0) << b.channels()[c].name;
   }
-  for (const auto& e : on.events()) EXPECT_EQ(e.kind.rfind("body-collision", 0), std::string::npos) << e.time;
+  for (const auto& e : on.events())
+    EXPECT_EQ(to_string(e.kind).rfind("body-collision", 0), std::string::npos) << e.time;
 }
 
 std::string with_solver(std::string text, const std::string& solver) {

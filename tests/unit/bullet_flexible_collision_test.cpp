@@ -112,9 +112,9 @@ WallRun push(const std::string& collisions) {
   const int cy = h.channel_index(model.train.dof_names[iy]);
   for (size_t i = 0; i < h.rows(); ++i) r.min_lateral = std::min(r.min_lateral, h.value(i, cy));
   for (const auto& e : sim.events())
-    if (e.kind == "body-collision" && e.wheel == "car1.carbody") {
+    if (e.kind == quakerail::solver::EventKind::BodyCollision && e.body == "car1.carbody") {
       if (r.collision_events++ == 0) r.first_collision = e.time;
-      EXPECT_EQ(e.side, "right-wall");
+      EXPECT_EQ(e.surface, "right-wall");
     }
   return r;
 }

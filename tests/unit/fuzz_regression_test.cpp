@@ -98,7 +98,9 @@ TEST(FuzzRegression, EveryMeshFindingReadsOrFailsCleanly) {
   for (const fs::path& p : findings("mesh")) {
     SCOPED_TRACE(p.string());
     const std::string message = error_of([&] { quakerail::geometry::load_mesh(p.string()); });
-    if (!message.empty()) EXPECT_NE(message.find(": error: "), std::string::npos) << message;
+    if (!message.empty()) {
+      EXPECT_NE(message.find(": error: "), std::string::npos) << message;
+    }
   }
 }
 

@@ -222,7 +222,7 @@ KlingelRun run_klingel(double conicity, double duration, const std::string& meth
   const qs::RunResult result = sim.run();
   EXPECT_EQ(result.status, qs::RunStatus::Completed) << result.message;
   for (const auto& e : sim.events())
-    if (e.kind == "flange-contact" || e.kind == "derailment") out.flange_contact = true;
+    if (e.kind == quakerail::solver::EventKind::FlangeContact || e.kind == quakerail::solver::EventKind::Derailment) out.flange_contact = true;
 
   // Zero crossings of the wheelset's lateral displacement (linear interpolation).
   const auto& h = sim.history();

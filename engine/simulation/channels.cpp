@@ -1,0 +1,135 @@
+// The recorded channels: one table of name, unit and value, from which both
+// timeseries.csv's header and every recorded row are made, so the two cannot
+// fall out of step.
+#include <string>
+
+#include "simulation/simulation.hpp"
+#include "structure/flexible_structure.hpp"
+
+namespace quakerail::solver {
+
+std::vector<Simulation::RecordedChannel> Simulation::make_channel_table() const {
+  std::vector<RecordedChannel> c;
+  auto add = [&c](std::string name, std::string unit, Getter value) {
+    c.push_back({{std::move(name), std::move(unit)}, std::move(value)});
+  };
+  const auto& train = model_.train;
+  add("time", "s", [](const Simulation& s) { return s.state_.time; });
+  if (train.has_speed_ramp()) {
+    add("train.speed", "m/s", [](const Simulation& s) { return s.model_.train.speed_at(s.state_.time); });
+    add("train.distance", "m", [](const Simulation& s) { return s.model_.train.distance(s.state_.time); });
+  }
+  if (model_.output.ground) {
+    add("ground.lateral-acceleration", "m/s^2", [](const Simulation& s) { return s.scratch_.ground_lateral; });
+    add("ground.vertical-acceleration", "m/s^2", [](const Simulation& s) { return s.scratch_.ground_vertical; });
+  }
+  if (model_.output.bodies)
+    for (int d = 0; d < train.dof_count; ++d)
+      add(train.dof_names[d], train.dof_units[d], [d](const Simulation& s) { return s.state_.position[d]; });
+  if (model_.output.wheels)
+    for (size_t w = 0; w < train.wheels.size(); ++w) {
+      const std::string& name = train.wheels[w].name;
+      auto result = [w](const Simulation& s) -> const pipeline::WheelResult& { return s.scratch_.wheels[w]; };
+      add(name + ".d_y", "m", [result](const Simulation& s) { return result(s).kinematics.d_y; });
+      add(name + ".delta_z", "m", [result](const Simulation& s) { return result(s).forces.vertical_approach; });
+      add(name + ".lift", "m", [result](const Simulation& s) { return result(s).lift; });
+      add(name + ".normal-force", "N", [result](const Simulation& s) {
+        return result(s).forces.normal_force[0] + result(s).forces.normal_force[1];
+      });
+      add(name + ".lateral-force", "N", [result](const Simulation& s) { return result(s).forces.rail_lateral_force; });
+      add(name + ".vertical-force", "N", [result](const Simulation& s) { return result(s).forces.rail_vertical_force; });
+      add(name + ".derailment-coefficient", "1", [result](const Simulation& s) { return result(s).derailment_coefficient; });
+      add(name + ".unloading-ratio", "1", [result](const Simulation& s) { return result(s).unloading_ratio; });
+      // 0 on rail, 1 flange contact, 2 lifted, 3 derailed (field), 4 derailed (gauge)
+      add(name + ".state", "code", [w](const Simulation& s) {
+        const WheelState& ws = s.state_.wheels[w];
+        return ws.mode == WheelMode::DerailedField ? 3.0 : ws.mode == WheelMode::DerailedGauge ? 4.0
+               : ws.lifted ? 2.0 : ws.flange_contact ? 1.0 : 0.0;
+      });
+    }
+  if (model_.output.wheels && model_.track.has_fastener())
+    for (size_t w = 0; w < train.wheels.size(); ++w) {
+      // The rail head on its fastening under this wheel (field-positive in the law).
+      const double side = train.wheels[w].side;
+      add(train.wheels[w].name + ".fastener-y", "m",
+          [w, side](const Simulation& s) { return side * s.scratch_.wheels[w].forces.rail_deflection_lateral; });
+      add(train.wheels[w].name + ".fastener-z", "m",
+          [w](const Simulation& s) { return s.scratch_.wheels[w].forces.rail_deflection_vertical; });
+    }
+  if (model_.output.solver)
+    add("solver.iterations", "1", [](const Simulation& s) { return static_cast<double>(s.last_iterations_); });
+  if (model_.structure && model_.output.structure) {
+    const auto& st = *model_.structure;
+    const int nt = train.dof_count;
+    for (int k = 0; k < st.mode_count(); ++k)
+      add("structure.q" + std::to_string(k + 1), "kg^0.5*m",
+          [k, nt](const Simulation& s) { return s.state_.position[nt + k]; });
+    // A monitor's motion Φ_node·q (and its acceleration Φ_node·q̈).
+    auto monitor = [&](const auto& mon, int row, bool acceleration) {
+      const int node = mon.node_index;
+      return [node, row, acceleration, nt](const Simulation& s) {
+        const auto& structure = *s.model_.structure;
+        const int m = structure.mode_count();
+        const Eigen::VectorXd& x = acceleration ? s.state_.acceleration : s.state_.position;
+        return structure.basis.node_shapes(node).row(row).dot(x.segment(nt, m));
+      };
+    };
+    for (const auto& mon : st.monitors) {
+      add("structure." + mon.name + ".uy", "m", monitor(mon, 1, false));
+      add("structure." + mon.name + ".uz", "m", monitor(mon, 2, false));
+    }
+    for (const auto& mon : st.monitors) {
+      add("structure." + mon.name + ".ay", "m/s^2", monitor(mon, 1, true));
+      add("structure." + mon.name + ".az", "m/s^2", monitor(mon, 2, true));
+    }
+    for (size_t k = 0; k < st.springs.size(); ++k) {
+      add("structure." + st.springs[k].name + ".deformation", "m",
+          [k](const Simulation& s) { return s.scratch_.spring_deformation[k]; });
+      add("structure." + st.springs[k].name + ".force", "N", [k](const Simulation& s) { return s.scratch_.spring_force[k]; });
+    }
+    for (size_t w = 0; w < train.wheels.size(); ++w) {
+      add(train.wheels[w].name + ".rail-y", "m", [w](const Simulation& s) { return s.scratch_.wheels[w].rail_lateral; });
+      add(train.wheels[w].name + ".rail-z", "m", [w](const Simulation& s) { return s.scratch_.wheels[w].rail_vertical; });
+    }
+  }
+  // Car body – structure contact: δ_C, F_C and the surface in contact per censor point.
+  if (model_.body_contact) {
+    const auto& points = model_.body_contact->points;
+    for (size_t p = 0; p < points.size(); ++p) {
+      add(points[p].name + ".delta", "m", [p](const Simulation& s) { return s.scratch_.body_contact.points[p].delta; });
+      add(points[p].name + ".contact-force", "N",
+          [p](const Simulation& s) { return s.scratch_.body_contact.points[p].force; });
+      // 0 free, k = in contact with the k-th contact surface (1-based)
+      add(points[p].name + ".contact-state", "code",
+          [p](const Simulation& s) { return static_cast<double>(s.scratch_.body_contact.points[p].surface + 1); });
+    }
+    const auto& surfaces = model_.body_contact->surfaces;
+    for (size_t k = 0; k < surfaces.size(); ++k) {
+      add("structure." + surfaces[k].name + ".reaction-y", "N",
+          [k](const Simulation& s) { return s.scratch_.body_contact.reactions[k].y(); });
+      add("structure." + surfaces[k].name + ".reaction-z", "N",
+          [k](const Simulation& s) { return s.scratch_.body_contact.reactions[k].z(); });
+    }
+  }
+  // Bullet mesh collisions: normal force and penetration per body with a
+  // shape, the largest over the steps since the previous sample (a collision
+  // may last one step only; record() starts the next sample's maximum).
+  if (!scratch_.collision_force.empty())
+    for (size_t b = 0; b < train.bodies.size(); ++b) {
+      if (train.bodies[b].kind == vehicle::BodyKind::Wheelset) continue;
+      add(train.bodies[b].name + ".collision-force", "N",
+          [b](const Simulation& s) { return s.collision_records_[b].sample_force; });
+      add(train.bodies[b].name + ".collision-penetration", "m",
+          [b](const Simulation& s) { return s.collision_records_[b].sample_penetration; });
+    }
+  return c;
+}
+
+void Simulation::record() {
+  double* row = history_.append_row();
+  if (!row) return;
+  for (size_t i = 0; i < channel_table_.size(); ++i) row[i] = channel_table_[i].value(*this);
+  for (CollisionRecord& r : collision_records_) r.sample_force = r.sample_penetration = 0.0;
+}
+
+}  // namespace quakerail::solver
