@@ -5,7 +5,7 @@ Usage: plot_run.py RUN_DIR [--out DIR] [--from T] [--to T] [--report RUN_DIR/rep
 
 Writes, as PNG and SVG, into DIR (default RUN_DIR/figures):
   wheel_vertical   per wheel: its vertical displacement (wheelset z + b0·roll, + left) and lift
-                   (the seed paper's Figs. 9 and 13)
+                   (the DIASTARS paper's Figs. 9 and 13)
   wheel_dy         per wheel: d_y with the derailment limits u_F and u_G (Figs. 10, 14)
   derailment_coefficient  per wheel: Q/P
   censor_points    per censor point: delta_C and F_C (Figs. 6, 11, 15, 16), when the

@@ -1,6 +1,6 @@
 #pragma once
 // The visual subcommands of quakerail: render (frames and video of a finished
-// run), plot (the seed paper's time-history figures through matplotlib) and
+// run), plot (the DIASTARS paper's time-history figures through matplotlib) and
 // report (a static HTML page). Each throws quakerail::InputError on bad input.
 #include <CLI/CLI.hpp>
 #include <string>

@@ -51,7 +51,7 @@ struct Camera {
   Eigen::Vector2d project(const Eigen::Vector3d& p_W, int width, int height) const;
 };
 
-/// The seed paper's cross-section view (its Figs. 8 and 12): looking forward
+/// The DIASTARS paper's cross-section view (its Figs. 8 and 12): looking forward
 /// along the track (+x) at `target`, from behind, orthographic, showing
 /// `view_height` m; the left of the track (+y) appears on the image's left.
 Camera cross_section_camera(const Eigen::Vector3d& target, double view_height = 7.0);

@@ -1,4 +1,4 @@
-// Regression: the seed paper's two examples (scenes/paper-example-1.xml and
+// Regression: the DIASTARS paper's two examples (scenes/paper-example-1.xml and
 // -2.xml) through the command-line program, shortened to 3 s (the first wall
 // contacts of our model happen before 2.5 s; the full 8 s is for users), at a
 // 100 Hz output rate. Checks the run completes, the sequence derailment →
