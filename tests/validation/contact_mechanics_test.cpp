@@ -4,33 +4,40 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "contact/creep.hpp"
 #include "contact/hertz.hpp"
 #include "contact/post_derailment.hpp"
 #include "contact/wheel_rail.hpp"
+#include "support/validation_record.hpp"
 
 using namespace quakerail::contact;
 
-// A1 [computed closed form]: r = 0.43 m rolling, rail crown 0.30 m, flat wheel
-// transverse, N = 70 kN, E = 210 GPa, ν = 0.3. Tolerance 1%.
+// A1 [published]: r = 0.43 m rolling, rail crown 0.30 m, flat wheel transverse,
+// N = 70 kN, E = 210 GPa (and 206 GPa), ν = 0.3: Hertz's ellipse from Johnson,
+// Contact Mechanics (1985) §4.2 with the elliptic integrals, values as tabulated
+// in docs/validation.md A1. Tolerance 1 %: the published values carry 4 digits.
 TEST(ContactValidation, A1HertzWheelOnRail) {
+  using quakerail::testing::expect_case;
+  using quakerail::testing::Reference;
   const double n = 70e3;
+  const std::string source = "Hertz (Johnson 1985 §4.2), r 0.43 m on a 0.30 m crown, 70 kN";
+  auto row = [&](const std::string& id, double expected, double obtained, const std::string& unit) {
+    expect_case({"A1", id, expected, obtained, unit, 0.01, true, Reference::ClosedForm, source});
+  };
   const HertzSolution h = solve_hertz(1 / (2 * 0.43), 1 / (2 * 0.30), 210e9, 0.3);
-  const double a = h.semi_axis_a * std::cbrt(n), b = h.semi_axis_b * std::cbrt(n);
-  std::printf("A1: a = %.4f mm, b = %.4f mm, delta = %.5f mm, p0 = %.1f MPa, k = %.4g N/m\n", a * 1e3, b * 1e3,
-              h.approach(n) * 1e3, h.peak_pressure(n) / 1e6, h.tangent_stiffness(n));
-  EXPECT_NEAR(a, 6.153e-3, 0.01 * 6.153e-3);
-  EXPECT_NEAR(b, 4.841e-3, 0.01 * 4.841e-3);
-  EXPECT_NEAR(a / b, 1.271, 0.01 * 1.271);
-  EXPECT_NEAR(h.approach(n), 0.0831e-3, 0.01 * 0.0831e-3);
-  EXPECT_NEAR(h.peak_pressure(n), 1122e6, 0.01 * 1122e6);
-  EXPECT_NEAR(h.tangent_stiffness(n), 1.26e9, 0.01 * 1.26e9);
-  // With E = 206 GPa (same source): a = 6.192 mm, b = 4.872 mm, δ = 0.0841 mm.
+  row("A1 Hertz, a (longitudinal)", 6.153, h.semi_axis_a * std::cbrt(n) * 1e3, "mm");
+  row("A1 Hertz, b (lateral)", 4.841, h.semi_axis_b * std::cbrt(n) * 1e3, "mm");
+  row("A1 Hertz, a/b", 1.271, h.semi_axis_a / h.semi_axis_b, "");
+  row("A1 Hertz, approach δ", 0.0831, h.approach(n) * 1e3, "mm");
+  row("A1 Hertz, p0", 1122, h.peak_pressure(n) / 1e6, "MPa");
+  // dN/dδ = 3N/(2δ) for δ ∝ N^(2/3): the closed form of the tangent stiffness.
+  row("A1 Hertz, tangent stiffness 3N/(2δ)", 1.5 * n / 0.0831e-3, h.tangent_stiffness(n), "N/m");
   const HertzSolution h206 = solve_hertz(1 / (2 * 0.43), 1 / (2 * 0.30), 206e9, 0.3);
-  EXPECT_NEAR(h206.semi_axis_a * std::cbrt(n), 6.192e-3, 0.01 * 6.192e-3);
-  EXPECT_NEAR(h206.semi_axis_b * std::cbrt(n), 4.872e-3, 0.01 * 4.872e-3);
-  EXPECT_NEAR(h206.approach(n), 0.0841e-3, 0.01 * 0.0841e-3);
+  row("A1 with E = 206 GPa, a", 6.192, h206.semi_axis_a * std::cbrt(n) * 1e3, "mm");
+  row("A1 with E = 206 GPa, b", 4.872, h206.semi_axis_b * std::cbrt(n) * 1e3, "mm");
+  row("A1 with E = 206 GPa, δ", 0.0841, h206.approach(n) * 1e3, "mm");
 }
 
 // Equal curvatures give Hertz's sphere: a = b = (3NR/(4E*))^(1/3), δ = a²/R (exact, 1e-9).
