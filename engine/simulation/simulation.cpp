@@ -104,6 +104,8 @@ Simulation::Simulation(const Model& model) : model_(model), scratch_(model), eng
   std::vector<solver::Channel> channels;
   for (const RecordedChannel& c : channel_table_) channels.push_back(c.channel);
   history_ = solver::TimeHistory(std::move(channels), rows);
+  // Every event is kept: room for a typical run's events up front (no
+  // allocation in the loop), and the log grows beyond it rather than drop any.
   events_.reserve(4096);
   if (model.body_contact) body_contact_monitor_ = bodycontact::ContactMonitor(model.body_contact->points.size());
   collision_records_.assign(scratch_.collision_force.size(), CollisionRecord{});
@@ -169,25 +171,23 @@ void Simulation::update_events() {
     const vehicle::Wheel& wheel = model_.train.wheels[w];
     const pipeline::WheelResult& r = scratch_.wheels[w];
     WheelState& s = state_.wheels[w];
-    auto event = [&](EventKind kind, const char* side, double value, const char* unit) {
-      if (events_.size() < events_.capacity())
-        events_.push_back({t, kind, wheel.car + 1, wheel.wheelset_in_car % 4 + 1, wheel.side > 0 ? "left" : "right",
-                           side, "", "", value, unit});
+    auto event = [&](EventKind kind, const char* side, double value, const char* unit, double time) {
+      events_.push_back({time, kind, wheel.car + 1, wheel.wheelset_in_car % 4 + 1, wheel.side > 0 ? "left" : "right",
+                         side, "", "", value, unit});
     };
     if (s.mode == WheelMode::OnRail) {
       const bool flange = r.forces.flange_contact;
-      if (flange && !s.flange_contact) event(EventKind::FlangeContact, "", r.forces.normal_force[1], "N");
-      if (!flange && s.flange_contact) event(EventKind::FlangeContactEnd, "", r.kinematics.d_y, "m");
+      if (flange && !s.flange_contact) event(EventKind::FlangeContact, "", r.forces.normal_force[1], "N", t);
+      if (!flange && s.flange_contact) event(EventKind::FlangeContactEnd, "", r.kinematics.d_y, "m", t);
       s.flange_contact = flange;
       if (!r.forces.in_contact) {
         if (s.contact_lost_since < 0) s.contact_lost_since = t;
         if (!s.lifted && t - s.contact_lost_since >= kLiftDebounce) {
           s.lifted = true;
-          event(EventKind::WheelLift, "", r.kinematics.d_y, "m");
-          events_.back().time = s.contact_lost_since;
+          event(EventKind::WheelLift, "", r.kinematics.d_y, "m", s.contact_lost_since);
         }
       } else {
-        if (s.lifted) event(EventKind::WheelLanding, "", r.forces.normal_force[0] + r.forces.normal_force[1], "N");
+        if (s.lifted) event(EventKind::WheelLanding, "", r.forces.normal_force[0] + r.forces.normal_force[1], "N", t);
         s.lifted = false;
         s.contact_lost_since = -1;
       }
@@ -198,14 +198,14 @@ void Simulation::update_events() {
         s.flange_contact = false;
         s.touched_down = false;
         s.track_contact = false;
-        event(EventKind::Derailment, field ? "field" : "gauge", d_y, "m");
+        event(EventKind::Derailment, field ? "field" : "gauge", d_y, "m", t);
       }
     } else {
       const char* side = s.mode == WheelMode::DerailedField ? "field" : "gauge";
       const bool contact = r.on_track_structure;
       if (contact && !s.track_contact && !s.touched_down) {
         s.touched_down = true;
-        event(EventKind::TouchDown, side, r.forces.vertical, "N");
+        event(EventKind::TouchDown, side, r.forces.vertical, "N", t);
       }
       s.track_contact = contact;
       // Back over the rail head and not below its top: the wheel runs on the rail again.
@@ -215,7 +215,7 @@ void Simulation::update_events() {
         s.mode = WheelMode::OnRail;
         s.lifted = false;
         s.contact_lost_since = -1;
-        event(EventKind::ReRailing, side, d_y, "m");
+        event(EventKind::ReRailing, side, d_y, "m", t);
       }
     }
   }
@@ -228,7 +228,7 @@ void Simulation::update_body_contact_events() {
   for (size_t p = 0; p < points.size(); ++p) {
     const bodycontact::PointResult& r = scratch_.body_contact.points[p];
     const auto change = body_contact_monitor_.update(p, state_.time, r);
-    if (change == bodycontact::ContactMonitor::Change::None || events_.size() + 2 > events_.capacity()) continue;
+    if (change == bodycontact::ContactMonitor::Change::None) continue;
     const auto& record = body_contact_monitor_.records()[p];
     const std::string& surface = surfaces[record.surface].name;
     if (change == bodycontact::ContactMonitor::Change::Start) {
@@ -257,8 +257,7 @@ void Simulation::update_collision_events() {
         r.active = true;
         r.mesh = scratch_.collision_mesh[b];
         r.peak_force = 0.0;
-        if (events_.size() < events_.capacity())
-          events_.push_back({state_.time, EventKind::BodyCollision, body.car + 1, 0, "", "", body.name,
+        events_.push_back({state_.time, EventKind::BodyCollision, body.car + 1, 0, "", "", body.name,
                              r.mesh >= 0 ? collision_mesh_names_[r.mesh] : "", force, "N"});
       }
       if (force > r.peak_force) {
@@ -269,11 +268,9 @@ void Simulation::update_collision_events() {
       r.active = false;
       static const std::string kNoMesh;
       const std::string& mesh = r.mesh >= 0 ? collision_mesh_names_[r.mesh] : kNoMesh;
-      if (events_.size() + 2 <= events_.capacity()) {
-        events_.push_back(
-            {r.peak_time, EventKind::BodyCollisionPeak, body.car + 1, 0, "", "", body.name, mesh, r.peak_force, "N"});
-        events_.push_back({state_.time, EventKind::BodyCollisionEnd, body.car + 1, 0, "", "", body.name, mesh, 0.0, "N"});
-      }
+      events_.push_back(
+          {r.peak_time, EventKind::BodyCollisionPeak, body.car + 1, 0, "", "", body.name, mesh, r.peak_force, "N"});
+      events_.push_back({state_.time, EventKind::BodyCollisionEnd, body.car + 1, 0, "", "", body.name, mesh, 0.0, "N"});
     }
   }
 }
