@@ -121,7 +121,7 @@ def blocks(document_lines):
 
 
 def documented_cases(lines):
-    return [re.split(r"(?<!\\)\|", line)[1].strip() for line in lines[2:] if line.startswith("|")]
+    return [re.split(r"(?<!\\)\|", line)[1].strip().replace("\\|", "|") for line in lines[2:] if line.startswith("|")]
 
 
 def main():
