@@ -7,17 +7,23 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "common/constants.hpp"
 #include "excitation/ground_motion.hpp"
 #include "excitation/records.hpp"
 #include "excitation/response_spectrum.hpp"
+#include "support/validation_record.hpp"
 
 using namespace quakerail;
 using namespace quakerail::excitation;
 
 namespace {
+using quakerail::testing::expect_case;
+using quakerail::testing::Reference;
 const std::string kElCentro = std::string(QUAKERAIL_SHARED_DATA) + "/ground-motion/elcentro-1940-ns.dat";
 constexpr double kInch = 0.0254;  // m
 }  // namespace
@@ -28,6 +34,9 @@ TEST(ExcitationElCentro, ReaderHonoursTheHeaderCount) {
   EXPECT_EQ(samples.header_count, 1559);
   EXPECT_DOUBLE_EQ(samples.step, 0.02);
   EXPECT_DOUBLE_EQ(samples.unit_to_si, kStandardGravity);  // "The units are (g)"
+  expect_case({"E1", "E1 El Centro 1940 NS, values read (header count honoured)", 1559.0,
+               static_cast<double>(samples.values.size()), "", 0.0, false, Reference::Published,
+               "the record file's header: 1559 points at 0.02 s", 5});
   ASSERT_EQ(samples.values.size(), 1559u);
   // First and last values of the file (last honoured: the 1559th, 0.00000; the
   // one before it is −0.00006).
@@ -39,8 +48,10 @@ TEST(ExcitationElCentro, ReaderHonoursTheHeaderCount) {
   std::size_t at = 0;
   for (std::size_t i = 0; i < samples.values.size(); ++i)
     if (std::abs(samples.values[i]) > peak) peak = std::abs(samples.values[i]), at = i;
-  EXPECT_DOUBLE_EQ(peak, 0.31882 * kStandardGravity);
-  EXPECT_EQ(at, 101u);
+  expect_case({"E1", "E1 peak |a|", 0.31882, peak / kStandardGravity, "g", 0.0, false, Reference::Published,
+               "the record file: sample 102, -0.31882 g", 5});
+  expect_case({"E1", "E1 time of the peak", 2.02, static_cast<double>(at) * samples.step, "s", 1e-12, false,
+               Reference::Published, "the record file: sample 102 at 0.02 s", 4});
 
   const AccelerationHistory history = read_record(kElCentro, RecordOptions{});
   EXPECT_DOUBLE_EQ(history.peak(), 0.31882 * kStandardGravity);
@@ -54,6 +65,9 @@ TEST(ExcitationElCentro, ReaderWithoutTheHeaderCountKeepsThePaddingZero) {
   RecordOptions options;
   options.honour_header_count = false;
   const RecordSamples samples = read_record_samples(kElCentro, options);
+  expect_case({"E1", "E1 values read (header count not honoured)", 1560.0,
+               static_cast<double>(samples.values.size()), "", 0.0, false, Reference::Published,
+               "the record file: 195 rows of 8, the last value padding", 5});
   ASSERT_EQ(samples.values.size(), 1560u);
   EXPECT_DOUBLE_EQ(samples.values[1558], 0.0);
   EXPECT_DOUBLE_EQ(samples.values[1559], 0.0);
@@ -72,31 +86,76 @@ TEST(ExcitationElCentro, ResponseSpectrumMatchesChopra) {
   };
   for (const Case c : {Case{0.5, 2.67}, Case{1.0, 5.97}, Case{2.0, 7.47}}) {
     const SpectralResponse r = spectral_response(record.values, record.step, c.period, 0.02);
-    const double got_inches = r.peak_deformation / kInch;
-    std::printf("E1 zeta=2%% T=%.1f s: D = %.3f in (Chopra %.2f in), error %+.2f %%, A = %.3f g\n", c.period,
-                got_inches, c.chopra_inches, 100.0 * (got_inches / c.chopra_inches - 1.0),
-                r.pseudo_acceleration / kStandardGravity);
-    EXPECT_NEAR(got_inches / c.chopra_inches, 1.0, 0.03) << "T = " << c.period << " s";
+    char id[80];
+    std::snprintf(id, sizeof id, "E1 Chopra, D at zeta = 2 %%, T = %.1f s", c.period);
+    expect_case({"E1", id, c.chopra_inches, r.peak_deformation / kInch, "in", 0.03, true, Reference::Published,
+                 "Chopra, Dynamics of Structures, §6.4 (another digitisation of the record)", 4});
   }
 }
 
-TEST(ExcitationElCentro, FivePercentSpectrumIsReported) {
-  // 5 % damping at T = 0.5 s and 1 s (Chopra Fig. 6.6.4 shows these only as
-  // curves on a four-way log plot; no printed value is available to us, so the
-  // computed values are reported and checked for the physics only: more
-  // damping, less response; and A above the peak ground acceleration near the
-  // spectrum's amplified range).
+namespace {
+
+struct ReferencePoint {
+  double damping, period, peak_deformation, pseudo_acceleration_g, substep;
+};
+
+// The spectrum by tests/validation/elcentro_spectrum_reference.py (NumPy/SciPy),
+// an implementation independent of engine/excitation.
+std::vector<ReferencePoint> reference_spectrum(const std::vector<double>& periods,
+                                               const std::vector<double>& dampings, std::string& error) {
+  const std::string script = std::string(QUAKERAIL_SOURCE_DIR) + "/tests/validation/elcentro_spectrum_reference.py";
+  const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  std::string command = python + " \"" + script + "\" \"" + kElCentro + "\"";
+  for (double t : periods) command += " " + std::to_string(t);
+  command += " --damping";
+  for (double z : dampings) command += " " + std::to_string(z);
+  command += " 2>&1";
+  std::vector<ReferencePoint> points;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) {
+    error = "could not start " + python;
+    return points;
+  }
+  std::string output;
+  char buffer[512];
+  while (std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
+  const int status = pclose(pipe);
+  if (status != 0) {
+    error = "'" + command + "' failed (Python 3 with NumPy and SciPy is needed):\n" + output;
+    return points;
+  }
+  std::istringstream lines(output);
+  ReferencePoint p;
+  while (lines >> p.damping >> p.period >> p.peak_deformation >> p.pseudo_acceleration_g >> p.substep)
+    points.push_back(p);
+  if (points.size() != periods.size() * dampings.size()) error = "unexpected output:\n" + output;
+  return points;
+}
+
+}  // namespace
+
+// The pseudo-acceleration spectrum A = ω²·max|u| at 2, 5 and 10 % damping
+// against the independent implementation. Both integrate the same recurrence
+// exactly (the record linear between samples), so they differ only in where
+// the peak is sought: every h ≤ T/100 here, every T/2000 in the reference.
+// Between samples |u| falls short of its peak by at most h²·max|ü|/8, with
+// |ü| ≤ max|ü + a_g| + max|a_g|: that bound (both codes' h) is the tolerance.
+TEST(ExcitationElCentro, ElasticSpectrumAgainstAnIndependentImplementation) {
+  const std::vector<double> periods = {0.1, 0.3, 0.5, 1.0, 2.0, 3.0}, dampings = {0.02, 0.05, 0.10};
+  std::string error;
+  const std::vector<ReferencePoint> reference = reference_spectrum(periods, dampings, error);
+  ASSERT_TRUE(error.empty()) << error;
   const RecordSamples record = read_record_samples(kElCentro, RecordOptions{});
   const double pga = 0.31882 * kStandardGravity;
-  for (double period : {0.5, 1.0}) {
-    const SpectralResponse five = spectral_response(record.values, record.step, period, 0.05);
-    const SpectralResponse two = spectral_response(record.values, record.step, period, 0.02);
-    const SpectralResponse ten = spectral_response(record.values, record.step, period, 0.10);
-    std::printf("E1 zeta=5%% T=%.1f s: D = %.4f m (%.3f in), V = %.3f m/s, A = %.3f g, at t = %.2f s\n", period,
-                five.peak_deformation, five.peak_deformation / kInch, five.pseudo_velocity,
-                five.pseudo_acceleration / kStandardGravity, five.time_of_peak_deformation);
-    EXPECT_LT(five.peak_deformation, two.peak_deformation);
-    EXPECT_GT(five.peak_deformation, ten.peak_deformation);
-    EXPECT_GT(five.pseudo_acceleration, pga);
+  for (const ReferencePoint& p : reference) {
+    const SpectralResponse r = spectral_response(record.values, record.step, p.period, p.damping);
+    const double h = record.step / std::ceil(record.step / (p.period / 100.0));
+    const double bound =
+        (h * h + p.substep * p.substep) * (r.peak_total_acceleration + pga) / (8.0 * p.peak_deformation);
+    char id[80];
+    std::snprintf(id, sizeof id, "E1 A, zeta = %.0f %%, T = %.1f s", 100.0 * p.damping, p.period);
+    expect_case({"E1", id, p.pseudo_acceleration_g, r.pseudo_acceleration / kStandardGravity, "g", bound + 1e-8,
+                 true, Reference::PeerCode,
+                 "tests/validation/elcentro_spectrum_reference.py (Nigam & Jennings 1969, SciPy)", 5});
   }
 }
