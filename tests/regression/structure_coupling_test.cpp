@@ -13,6 +13,7 @@
 #include "solver/model.hpp"
 #include "simulation/simulation.hpp"
 #include "structure/flexible_structure.hpp"
+#include "support/validation_record.hpp"
 
 namespace {
 
@@ -42,8 +43,9 @@ double peak_abs(const quakerail::solver::Simulation& s, const std::string& chann
 // Source: Euler–Bernoulli static deflection of a simply supported beam, midspan
 // deflection under a load P at a ≤ L/2: P a (3L² − 4a²)/(48 EI) (Roark's Formulas,
 // Table 8.1 case 1e). A car crossing the C4 girder at 10 km/h (α = v/(2 f1 L) =
-// 0.012, dynamic amplification below 2 % by Frýba) must reach the largest
-// quasi-static midspan deflection of its eight wheel loads within 3 %.
+// 0.012) must reach the largest quasi-static midspan deflection of its eight
+// wheel loads within 1.5 %: a moving force's dynamic amplification is about
+// 1 + α at small α (Frýba 1972, C4's α = 0.1 gives 1.097), here ≈ 1.2 %.
 TEST(StructureCoupling, SlowCrossingMatchesTheStaticInfluenceLine) {
   const auto model = compile_text(R"(
   <train speed="10 km/h" start="-14 m"><car/></train>
@@ -77,7 +79,10 @@ TEST(StructureCoupling, SlowCrossingMatchesTheStaticInfluenceLine) {
   const double got = peak_abs(simulation, "structure.midspan.uz", &when);
   std::printf("[coupling] quasi-static midspan deflection: expected %.4f mm, got %.4f mm (%+.2f%%) at %.2f s\n",
               1e3 * expected, 1e3 * got, 100 * (got / expected - 1), when);
-  EXPECT_NEAR(got, expected, 0.03 * expected);
+  quakerail::testing::expect_case({"C-coupling", "C one car at 10 km/h over the C4 girder: peak midspan deflection",
+                                   1e3 * expected, 1e3 * got, "mm", 0.015, true,
+                                   quakerail::testing::Reference::ClosedForm,
+                                   "static influence line of its wheel loads (Roark, SS beam)", 5});
   // summary.json reports the structure's modes and the same peak.
   const auto summary = nlohmann::json::parse(quakerail::output::summary_json(simulation, result, {}));
   ASSERT_TRUE(summary.contains("structure"));
@@ -128,7 +133,12 @@ TEST(StructureCoupling, StiffStructureIsTheRigidLimit) {
       scale = std::max(scale, std::abs(a.value(r, ca)));
     }
     std::printf("[coupling] stiff vs rigid %s: max difference %.3e of peak %.3e\n", channel.c_str(), difference, scale);
-    EXPECT_LT(difference, 1e-3 * scale) << channel;
+    // The difference falls as 1/E (0.2 % of the wheel forces at 1e9 × stiffer):
+    // 2e-6 expected at 1e12; bound 1e-5.
+    quakerail::testing::expect_case({"C-coupling", "C girder 10¹² × stiffer against the rigid structure: " + channel +
+                                                       ", max difference / peak",
+                                     0.0, difference / scale, "", 1e-5, false,
+                                     quakerail::testing::Reference::ClosedForm, "the rigid limit (no modes)", 2});
   }
 }
 

@@ -50,14 +50,13 @@ TEST(BulletEngine, SameGeneralisedForcesAsTheModalPipeline) {
   Eigen::VectorXd q;
   engine.generalised_force(state, bullet_scratch, q);
   const Eigen::VectorXd& reference = modal_scratch.generalised_force;
-  // Equal up to the wheel reference point taken on the rotated wheelset (3-D)
-  // instead of its small-angle position: second order in 10 µrad (Hertz
-  // stiffness 1.5e9 N/m times r·θ² ≈ 1e-10 m).
+  // Equal to rounding: the same force laws on the same small-angle kinematics,
+  // summed in another order (measured 5e-12 of max(1, |Q|)); bound 2e-11.
   double worst = 0.0;
   for (int i = 0; i < n; ++i) {
     const double scale = std::max(1.0, std::abs(reference[i]));
     worst = std::max(worst, std::abs(q[i] - reference[i]) / scale);
-    EXPECT_NEAR(q[i], reference[i], 1e-5 * scale) << model.train.dof_names[i];
+    EXPECT_NEAR(q[i], reference[i], 2e-11 * scale) << model.train.dof_names[i];
   }
   std::printf("largest relative difference of a generalised force: %.2e\n", worst);
 }
@@ -128,7 +127,8 @@ TEST(BulletEngine, SameGeneralisedForcesOnAFlexibleStructure) {
   for (int i = 0; i < n; ++i) {
     const double scale = std::max(1.0, std::abs(reference[i]));
     worst = std::max(worst, std::abs(q[i] - reference[i]) / scale);
-    EXPECT_NEAR(q[i], reference[i], 1e-5 * scale) << model.dof_name(i);
+    // Rounding only (measured 3.1e-13 of max(1, |Q|)); bound 2e-12.
+    EXPECT_NEAR(q[i], reference[i], 2e-12 * scale) << model.dof_name(i);
   }
   for (size_t w = 0; w < model.train.wheels.size(); ++w) {
     EXPECT_TRUE(bullet_scratch.rails[w].on_structure);

@@ -3,47 +3,76 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "structure/hysteresis.hpp"
 #include "structure/modal_integration.hpp"
+#include "support/validation_record.hpp"
 
 namespace qs = quakerail::structure;
+using quakerail::testing::expect_case;
+using quakerail::testing::Reference;
 
 namespace {
 Eigen::VectorXd one(double v) { return Eigen::VectorXd::Constant(1, v); }
 }  // namespace
 
-// Source: Chopra, Dynamics of Structures, Example 5.1 data (docs/validation.md D2,
-// values re-computed): the exact piecewise-linear scheme is exact for a load that
-// is linear over each step — here a half-sine sampled at Δt = 0.1 s, i.e. its
-// linear interpolant; compared with the closed-form Duhamel integral of that
-// interpolant evaluated by a very fine Newmark run (Δt/1000). Tolerance 1e-6 relative.
-TEST(StructureExactIntegration, AgreesWithNewmarkAtSmallSteps) {
-  const double omega = 2.0 * M_PI * 2.0, zeta = 0.05;
+// Source: Chopra, Dynamics of Structures, §3.2 and §4.8: an SDOF (f = 2 Hz,
+// ζ = 5 %) from rest under the half-sine p = 10 sin(Ωt), Ω = π/0.6 s, then free:
+// the closed-form harmonic response, its free vibration after 0.6 s. The exact
+// scheme sees the load's linear interpolant at Δt = 1e-3 s, on average
+// p·(1 − Δt²Ω²/12) = p·(1 − 2.3e-6) (the chord of a sine): tolerance 1e-5 of
+// max|q|. Newmark at Δt/50 on the same interpolant differs from it by its
+// period error, ω·t·(ωΔt)²/12 ≈ 1e-7 over the 1.5 s: bound 2e-7.
+TEST(StructureExactIntegration, HalfSinePulseAgainstTheClosedFormAndNewmark) {
+  const double omega = 2.0 * M_PI * 2.0, zeta = 0.05, big_omega = M_PI / 0.6, p0 = 10.0, duration = 0.6;
   const Eigen::VectorXd w2 = one(omega * omega), c = one(2 * zeta * omega);
-  const auto load = [](double t) { return t <= 0.6 ? 10.0 * std::sin(M_PI * t / 0.6) : 0.0; };
+  const auto load = [&](double t) { return t <= duration ? p0 * std::sin(big_omega * t) : 0.0; };
+  // Closed form (unit mass, k = ω²): steady state C sin Ωt + D cos Ωt plus the
+  // transient that starts it at rest.
+  const double wd = omega * std::sqrt(1 - zeta * zeta), beta = big_omega / omega;
+  const double den = std::pow(1 - beta * beta, 2) + std::pow(2 * zeta * beta, 2);
+  const double cs = p0 / (omega * omega) * (1 - beta * beta) / den, ds = -p0 / (omega * omega) * 2 * zeta * beta / den;
+  const double ah = -ds, bh = (zeta * omega * ah - cs * big_omega) / wd;
+  const auto forced = [&](double t, double* velocity) {
+    const double e = std::exp(-zeta * omega * t), co = std::cos(wd * t), si = std::sin(wd * t);
+    if (velocity)
+      *velocity = e * (-zeta * omega * (ah * co + bh * si) + wd * (-ah * si + bh * co)) +
+                  big_omega * (cs * std::cos(big_omega * t) - ds * std::sin(big_omega * t));
+    return e * (ah * co + bh * si) + cs * std::sin(big_omega * t) + ds * std::cos(big_omega * t);
+  };
+  double v_end = 0;
+  const double q_end = forced(duration, &v_end);
+  const auto closed_form = [&](double t) {
+    if (t <= duration) return forced(t, nullptr);
+    const double tau = t - duration;
+    return std::exp(-zeta * omega * tau) *
+           (q_end * std::cos(wd * tau) + (v_end + zeta * omega * q_end) / wd * std::sin(wd * tau));
+  };
   const double dt = 1e-3;
   qs::ExactModalIntegrator exact(w2, c, dt);
   const int substeps = 50;
   qs::NewmarkModalIntegrator newmark(w2, c, dt / substeps);
   Eigen::VectorXd q = one(0), v = one(0), qn = one(0), vn = one(0), an = one(load(0.0));
   Eigen::VectorXd f0(1), f1(1);
-  double max_difference = 0, max_q = 0;
+  double max_difference = 0, max_newmark_difference = 0, max_q = 0;
   for (int n = 0; n < 1500; ++n) {
     const double t0 = n * dt, t1 = (n + 1) * dt;
     f0(0) = load(t0);
     f1(0) = load(t1);
     exact.step(q, v, f0, f1);
     for (int s = 1; s <= substeps; ++s) {
-      // Newmark sees the same piecewise-linear load.
       Eigen::VectorXd fs = one(f0(0) + (f1(0) - f0(0)) * s / substeps);
       newmark.step(qn, vn, an, fs);
     }
-    max_difference = std::max(max_difference, std::abs(q(0) - qn(0)));
-    max_q = std::max(max_q, std::abs(q(0)));
+    max_difference = std::max(max_difference, std::abs(q(0) - closed_form(t1)));
+    max_newmark_difference = std::max(max_newmark_difference, std::abs(q(0) - qn(0)));
+    max_q = std::max(max_q, std::abs(closed_form(t1)));
   }
-  std::printf("[exact vs Newmark] max |q_exact - q_newmark| / max|q| = %.3e\n", max_difference / max_q);
-  EXPECT_LT(max_difference / max_q, 1e-6);
+  expect_case({"C-integration", "C exact modal integration, half-sine pulse, Δt = 1e-3 s: max|q − q_closed| / max|q|",
+               0.0, max_difference / max_q, "", 1e-5, false, Reference::ClosedForm,
+               "SDOF under a half-sine pulse (Chopra §3.2, §4.8)", 2});
+  EXPECT_LT(max_newmark_difference / max_q, 2e-7);
 }
 
 // Source: closed form for a step load on an SDOF, q = F/ω² [1 − e^{−ζωt}(cos ω_d t
@@ -59,7 +88,10 @@ TEST(StructureExactIntegration, StaticLoadConvergesWithoutDrift) {
       force / (omega * omega) * (1 - std::exp(-zeta * omega * t) * (std::cos(wd * t) + zeta * omega / wd * std::sin(wd * t)));
   const double static_value = force / (omega * omega);
   std::printf("[drift, static] q(1 s) = %.15e, closed form %.15e, F/w^2 = %.15e\n", q(0), expected, static_value);
-  EXPECT_NEAR(q(0), expected, 1e-9 * static_value);
+  // 1e-9: 10⁶ steps of rounding (≈ 10⁶·ε = 2e-10) with a factor 5.
+  expect_case({"C-integration", "C exact integration, step load, Δt = 1e-6 s, 10⁶ steps: q(1 s) / (F/ω²)",
+               expected / static_value, q(0) / static_value, "", 1e-9, false, Reference::ClosedForm,
+               "SDOF step response (Chopra §4.3)", 10});
   EXPECT_NEAR(q(0), static_value, 1e-5 * static_value);  // e^{-ζωt} = 3.5e-6 left of the transient
 }
 
@@ -73,7 +105,8 @@ TEST(StructureExactIntegration, FreeVibrationKeepsAmplitude) {
   const double amplitude = std::sqrt(q(0) * q(0) + v(0) * v(0) / (omega * omega));
   std::printf("[drift, free] amplitude after 1e6 steps = %.15f, q = %.15f (exact %.15f)\n", amplitude, q(0),
               std::cos(omega * 1.0));
-  EXPECT_NEAR(amplitude, 1.0, 1e-9);
+  expect_case({"C-integration", "C exact integration, free vibration, 10⁶ steps of 1e-6 s: amplitude", 1.0, amplitude,
+               "", 1e-9, false, Reference::ClosedForm, "undamped free vibration q = cos ωt", 12});
   EXPECT_NEAR(q(0), std::cos(omega * 1.0), 1e-9);
 }
 
@@ -179,8 +212,10 @@ TEST(StructureHysteresis, BilinearEnergyPerCycle) {
     double energy = 0;
     move_to(-amplitude, &energy);
     move_to(amplitude, &energy);
-    EXPECT_NEAR(energy, expected, 2e-4 * expected) << "cycle " << cycle;  // trapezoid error at the corners
-    std::printf("[bilinear] cycle %d: dissipated %.6e J, closed form %.6e J\n", cycle + 1, energy, expected);
+    // The trapezoid rule errs only at the loop's four corners, by about
+    // k0(1−r)·s²/8 each (s the step, d_a/2000): 1.7e-7 of E; bound 1e-6.
+    expect_case({"C-integration", "C bilinear spring, energy per cycle " + std::to_string(cycle + 1), expected, energy,
+                 "J", 1e-6, true, Reference::ClosedForm, "4·f_y(1−r)(d_a−d_y), the loop's area", 6});
   }
 }
 

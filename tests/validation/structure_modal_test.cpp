@@ -3,14 +3,21 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "structure/generators.hpp"
 #include "structure/modal.hpp"
+#include "support/validation_record.hpp"
 
 namespace qs = quakerail::structure;
 using qs::Dof;
+using quakerail::testing::expect_case;
+using quakerail::testing::Reference;
 
 namespace {
+
+std::string mode_id(const char* prefix, int mode) { return std::string(prefix) + ", mode " + std::to_string(mode); }
 
 // Beam of case C1 (the beam of C4; docs/validation.md C): L = 25 m, E = 2.87e9 Pa,
 // I = 2.90 m⁴, m = 2303 kg/m (A = 1 m², ρ = 2303 kg/m³).
@@ -51,15 +58,18 @@ qs::BeamSection c1_section() { return {"c1", 1.0, kI, kI, 2 * kI, 0.0, 0.0, fals
 
 // Source: docs/validation.md C1; Euler–Bernoulli f = (βL)²/(2πL²)·sqrt(EI/m) with βL
 // from Blevins, Formulas for Natural Frequency and Mode Shape (1979), Table 8-1.
-// Tolerance: 0.5 % with a converged mesh (40 elements, consistent mass).
+// Tolerance 0.01 %: 40 cubic elements with consistent mass converge as (h/λ)⁴,
+// measured ≤ 0.002 % for these modes (a factor 5 above it).
+constexpr double kBeamTolerance = 1e-4;
+const char* const kBlevins = "Euler–Bernoulli, βL from Blevins (1979) Table 8-1";
+
 TEST(StructureC1, SimplySupportedBeamFrequencies) {
   const auto basis = qs::modal_analysis(c1_beam(Ends::simply_supported, 40, c1_section(), kMassPerLength), {.mode_count = 4});
   const double published[] = {4.778, 19.11, 43.00};
   for (int n = 1; n <= 3; ++n) {
     const double expected = euler_bernoulli_frequency(n * M_PI);
-    EXPECT_NEAR(basis.frequencies(n - 1), expected, 0.005 * expected) << "mode " << n;
-    std::printf("[C1] mode %d: expected %.4f Hz, got %.4f Hz (%.3f %%)\n", n, expected, basis.frequencies(n - 1),
-                100.0 * (basis.frequencies(n - 1) / expected - 1.0));
+    expect_case({"C1", mode_id("C1 simply supported beam, 40 elements", n), expected, basis.frequencies(n - 1), "Hz",
+                 kBeamTolerance, true, Reference::ClosedForm, kBlevins, 5});
     EXPECT_NEAR(expected, published[n - 1], 0.001 * published[n - 1]);  // the table's rounding
   }
 }
@@ -69,12 +79,9 @@ TEST(StructureC1, CantileverBeamFrequencies) {
   const double beta_l[] = {1.8751, 4.6941, 7.8548, 10.9955};
   for (int n = 0; n < 4; ++n) {
     const double expected = euler_bernoulli_frequency(beta_l[n]);
-    EXPECT_NEAR(basis.frequencies(n), expected, 0.005 * expected) << "mode " << n + 1;
-    std::printf("[C1] mode %d: expected %.4f Hz, got %.4f Hz (%.3f %%)\n", n + 1, expected, basis.frequencies(n),
-                100.0 * (basis.frequencies(n) / expected - 1.0));
+    expect_case({"C1", mode_id("C1 cantilever", n + 1), expected, basis.frequencies(n), "Hz", kBeamTolerance, true,
+                 Reference::ClosedForm, kBlevins, 5});
   }
-  EXPECT_NEAR(basis.frequencies(0), 1.702, 0.005 * 1.702);
-  EXPECT_NEAR(basis.frequencies(1), 10.67, 0.005 * 10.67);
 }
 
 TEST(StructureC1, FixedFixedBeamFrequencies) {
@@ -82,34 +89,33 @@ TEST(StructureC1, FixedFixedBeamFrequencies) {
   const double beta_l[] = {4.7300, 7.8532, 10.9956, 14.1372};
   for (int n = 0; n < 4; ++n) {
     const double expected = euler_bernoulli_frequency(beta_l[n]);
-    EXPECT_NEAR(basis.frequencies(n), expected, 0.005 * expected) << "mode " << n + 1;
-    std::printf("[C1] mode %d: expected %.4f Hz, got %.4f Hz (%.3f %%)\n", n + 1, expected, basis.frequencies(n),
-                100.0 * (basis.frequencies(n) / expected - 1.0));
+    expect_case({"C1", mode_id("C1 fixed–fixed", n + 1), expected, basis.frequencies(n), "Hz", kBeamTolerance, true,
+                 Reference::ClosedForm, kBlevins, 5});
   }
-  EXPECT_NEAR(basis.frequencies(0), 10.83, 0.005 * 10.83);
-  EXPECT_NEAR(basis.frequencies(1), 29.86, 0.005 * 29.86);
 }
 
-// Lumped mass converges too (more slowly): 80 elements, same tolerance.
+// Lumped mass converges too (more slowly, as (h/λ)²): 80 elements, 0.5 %.
 TEST(StructureC1, SimplySupportedBeamLumpedMass) {
   auto model = c1_beam(Ends::simply_supported, 80, c1_section(), kMassPerLength);
   model.mass_kind = qs::MassMatrixKind::lumped;
   const auto basis = qs::modal_analysis(model, {.mode_count = 4});
   for (int n = 1; n <= 3; ++n) {
     const double expected = euler_bernoulli_frequency(n * M_PI);
-    EXPECT_NEAR(basis.frequencies(n - 1), expected, 0.005 * expected) << "mode " << n;
-    std::printf("[C1] mode %d: expected %.4f Hz, got %.4f Hz (%.3f %%)\n", n, expected, basis.frequencies(n - 1),
-                100.0 * (basis.frequencies(n - 1) / expected - 1.0));
+    expect_case({"C1", mode_id("C1 simply supported beam, 80 elements, lumped mass", n), expected,
+                 basis.frequencies(n - 1), "Hz", 0.005, true, Reference::ClosedForm, kBlevins, 5});
   }
 }
 
-// Source: the C1 beam (docs/validation.md C) meshed with hex8 solids (incompatible modes),
-// compared with Timoshenko beam elements of the same rectangular section
-// (shear coefficient κ = 10(1+ν)/(12+11ν) = 5/6 at ν = 0, Cowper 1966; rotary
-// inertia included). ν = 0 so that 1-D beam theory applies (no anticlastic
-// stiffening of the wide section). Section 4.35 m × 2 m gives I = 2.90 m⁴;
-// ρ = 2303/8.7 kg/m³. Simply supported on the neutral axis. Tolerance 2 %.
-TEST(StructureSolidBeam, Hex8AgreesWithBeamElements) {
+// Source: the C1 beam (docs/validation.md C) meshed with hex8 solids (incompatible
+// modes) against the simply supported Timoshenko beam's closed form: for
+// k = nπ/L, (ρ²I/κG)·ω⁴ − (ρA + ρI·k²·(1 + E/κG))·ω² + EI·k⁴ = 0, the lower root
+// (Timoshenko 1921; Han, Benaroya & Wei 1999, J. Sound Vib. 225, eq. 60), shear
+// coefficient κ = 10(1+ν)/(12+11ν) = 5/6 at ν = 0 (Cowper 1966). ν = 0 so
+// that 1-D beam theory applies (no anticlastic stiffening of the wide
+// section). Section 4.35 m × 2 m gives I = 2.90 m⁴; ρ = 2303/8.7 kg/m³; simply
+// supported on the neutral axis. Tolerance 2 %: 50×2×4 linear elements (the
+// mesh error of a 3-D discretisation, measured up to 0.2 % at mode 3).
+TEST(StructureSolidBeam, Hex8AgreesWithTimoshenkoBeamTheory) {
   const double width = 12.0 * kI / 8.0, depth = 2.0, area = width * depth, density = kMassPerLength / area;
   const int nx = 50, ny = 2, nz = 4;
   qs::Material material{"c1-solid", kE, 0.0, density, {}};
@@ -136,16 +142,17 @@ TEST(StructureSolidBeam, Hex8AgreesWithBeamElements) {
   }
   ASSERT_GE(solid_vertical.size(), 3u);
 
-  qs::BeamSection timoshenko{"rect", area, kI, depth * width * width * width / 12.0, 1.0, 5.0 / 6.0 * area,
-                             5.0 / 6.0 * area, true, {}};
-  const auto beam_basis = qs::modal_analysis(c1_beam(Ends::simply_supported, 50, timoshenko, density), {.mode_count = 4});
-  for (int n = 0; n < 3; ++n) {
-    const double expected = beam_basis.frequencies(n);
-    EXPECT_NEAR(solid_vertical[static_cast<std::size_t>(n)], expected, 0.02 * expected) << "vertical mode " << n + 1;
-    std::printf("[solid vs Timoshenko beam] mode %d: beam %.4f Hz, hex8 %.4f Hz (%.2f %%), Euler-Bernoulli %.4f Hz\n",
-                n + 1, expected, solid_vertical[static_cast<std::size_t>(n)],
-                100.0 * (solid_vertical[static_cast<std::size_t>(n)] / expected - 1.0),
-                euler_bernoulli_frequency((n + 1) * M_PI));
+  const double shear_modulus = kE / 2.0, kappa = 5.0 / 6.0;  // ν = 0
+  for (int n = 1; n <= 3; ++n) {
+    const double k = n * M_PI / kLength;
+    const double qa = density * density * kI / (kappa * shear_modulus);
+    const double qb = density * area + density * kI * k * k * (1.0 + kE / (kappa * shear_modulus));
+    const double qc = kE * kI * std::pow(k, 4);
+    const double omega2 = (qb - std::sqrt(qb * qb - 4.0 * qa * qc)) / (2.0 * qa);
+    const double expected = std::sqrt(omega2) / (2.0 * M_PI);
+    expect_case({"C1", mode_id("C1 solid hex8 50×2×4, ν = 0, simply supported", n), expected,
+                 solid_vertical[static_cast<std::size_t>(n - 1)], "Hz", 0.02, true, Reference::ClosedForm,
+                 "Timoshenko beam, κ = 5/6 (Cowper 1966)", 5});
   }
 }
 
@@ -159,9 +166,8 @@ TEST(StructureC2, NafemsFv12FreePlate) {
   for (int m = 0; m < 6; ++m) EXPECT_LT(basis.frequencies(m), 0.01) << "rigid-body mode " << m + 1;
   const double expected[] = {1.622, 2.360, 2.922};
   for (int n = 0; n < 3; ++n) {
-    EXPECT_NEAR(basis.frequencies(6 + n), expected[n], 0.02 * expected[n]) << "flexible mode " << n + 1;
-    std::printf("[FV12] mode %d: expected %.3f Hz, got %.4f Hz (%.2f %%)\n", 7 + n, expected[n],
-                basis.frequencies(6 + n), 100.0 * (basis.frequencies(6 + n) / expected[n] - 1.0));
+    expect_case({"C2", mode_id("C2 NAFEMS FV12 free plate, 16×16 MITC4", 7 + n), expected[n], basis.frequencies(6 + n),
+                 "Hz", 0.02, true, Reference::Published, "NAFEMS (1990), FV12", 5});
   }
 }
 
@@ -183,8 +189,9 @@ TEST(StructureC3, SimplySupportedSquarePlate) {
   const int mn[5][2] = {{1, 1}, {1, 2}, {2, 1}, {2, 2}, {1, 3}};
   for (int k = 0; k < 5; ++k) {
     const double expected = M_PI / 2.0 * (std::pow(mn[k][0] / 10.0, 2) + std::pow(mn[k][1] / 10.0, 2)) * root;
-    EXPECT_NEAR(basis.frequencies(k), expected, 0.02 * expected) << "mode " << k + 1;
-    std::printf("[SS plate] mode %d: expected %.4f Hz, got %.4f Hz (%.2f %%)\n", k + 1, expected, basis.frequencies(k),
-                100.0 * (basis.frequencies(k) / expected - 1.0));
+    char id[80];
+    std::snprintf(id, sizeof id, "C3 simply supported plate, 32×32 MITC4, (m, n) = (%d, %d)", mn[k][0], mn[k][1]);
+    expect_case({"C3", id, expected, basis.frequencies(k), "Hz", 0.02, true, Reference::ClosedForm,
+                 "Kirchhoff plate (Leissa 1969, §4.1)", 5});
   }
 }

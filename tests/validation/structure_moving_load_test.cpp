@@ -7,9 +7,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "newmark/newmark.hpp"
 #include "structure/generators.hpp"
+#include "support/validation_record.hpp"
 #include "structure/modal.hpp"
 #include "structure/modal_integration.hpp"
 
@@ -94,7 +97,8 @@ MovingForceResult moving_forces(const Bridge& b, double speed, double force, int
 // Source: docs/validation.md C4 (Frýba, Vibration of Solids and Structures under
 // Moving Loads, 1972, §1.3; values computed from the closed-form series):
 // undamped, peak midspan deflection while the force is on the span over
-// PL³/(48EI), α = v/(2 f1 L). Tolerance 1 %. 10 modes, 40 beam elements.
+// PL³/(48EI), α = v/(2 f1 L). 10 modes, 40 beam elements. Tolerance 0.2 %: the
+// values' four digits (±0.05 %) and the modes left out.
 TEST(StructureC4, FrybaMovingForce) {
   const Bridge b = c4_bridge(10);
   const double f1 = first_frequency(b), P = 100e3;
@@ -103,9 +107,11 @@ TEST(StructureC4, FrybaMovingForce) {
   for (const auto& [alpha, expected] : cases) {
     const double speed = alpha * 2 * f1 * kLength;
     const double got = moving_forces(b, speed, P, 1, 0.0).peak_on_span / static_deflection;
-    std::printf("[C4] alpha %.2f: expected %.3f got %.4f (%+.2f%%)\n", alpha, expected, got,
-                100 * (got / expected - 1));
-    EXPECT_NEAR(got, expected, 0.01 * expected) << "alpha " << alpha;
+    char id[80];
+    std::snprintf(id, sizeof id, "C4 Frýba moving force, α = %.2f: peak midspan / (PL³/48EI)", alpha);
+    quakerail::testing::expect_case({"C4", id, expected, got, "", 0.002, true,
+                                     quakerail::testing::Reference::Published,
+                                     "Frýba (1972) §1.3, closed-form series", 4});
   }
 }
 
@@ -123,9 +129,9 @@ TEST(StructureC6, ResonanceSpeedsOfALoadTrain) {
       const double amplitude = moving_forces(b, factor * expected, 100e3, 10, d, 400).free_amplitude;
       if (amplitude > best) best = amplitude, best_speed = factor * expected;
     }
-    std::printf("[C6] i = %d: expected %.1f km/h, sweep peak at %.1f km/h (%+.2f%%)\n", i, expected * 3.6,
-                best_speed * 3.6, 100 * (best_speed / expected - 1));
-    EXPECT_NEAR(best_speed, expected, 0.015 * expected) << "i = " << i;
+    quakerail::testing::expect_case({"C4", "C6 resonance speed of 10 equal loads at 25 m, i = " + std::to_string(i),
+                                     3.6 * expected, 3.6 * best_speed, "km/h", 0.015, true,
+                                     quakerail::testing::Reference::ClosedForm, "v = f1·d/i (Frýba 1972)", 4});
   }
 }
 
@@ -174,11 +180,20 @@ TEST(StructureC5, YangYauSprungMass) {
     peak_deflection = std::max(peak_deflection, -phi_mid.dot(x.tail(m)));
     peak_acceleration = std::max(peak_acceleration, std::abs(a(0)));
   }
+  // The static deflection under Mv·g at midspan through the modes, q = Φᵀ·P/ω².
+  b.rail->shape_rows(b.basis, 0.5 * kLength, rows, slope);
+  const Eigen::VectorXd q_static = (rows.row(2).transpose() * (-Mv * g)).cwiseQuotient(b.basis.eigenvalues);
+  const double modal_static = -phi_mid.dot(q_static);
   const double static_deflection = Mv * g * std::pow(kLength, 3) / (48 * kE * kI);
-  std::printf("[C5] static %.3f mm; peak midspan %.4f mm (expected 2.407); peak vehicle acceleration %.4f m/s^2 "
-              "(expected 0.148)\n",
-              1e3 * static_deflection, 1e3 * peak_deflection, peak_acceleration);
-  EXPECT_NEAR(1e3 * static_deflection, 2.206, 0.005 * 2.206);
-  EXPECT_NEAR(1e3 * peak_deflection, 2.407, 0.02 * 2.407);
-  EXPECT_NEAR(peak_acceleration, 0.148, 0.05 * 0.148);
+  using quakerail::testing::expect_case;
+  using quakerail::testing::Reference;
+  // 0.1 %: ten modes leave out ≈ 1e-4 of the static midspan deflection.
+  expect_case({"C4", "C5 static midspan deflection under the vehicle's weight, 10 modes", 1e3 * static_deflection,
+               1e3 * modal_static, "mm", 1e-3, true, Reference::ClosedForm, "PL³/(48EI)", 4});
+  // The recalled values' printed digits: ±0.02 % and ±0.34 %.
+  const char* const yang_yau = "Yang & Yau (1997), values as recalled (see text)";
+  expect_case({"C4", "C5 Yang–Yau sprung mass, peak midspan deflection", 2.407, 1e3 * peak_deflection, "mm", 1e-3,
+               true, Reference::Published, yang_yau, 5});
+  expect_case({"C4", "C5 Yang–Yau sprung mass, peak vehicle acceleration", 0.148, peak_acceleration, "m/s²", 0.01,
+               true, Reference::Published, yang_yau, 4});
 }
