@@ -53,16 +53,14 @@ Surface make_surface(double lower = 0.0, double upper = 2.4) {
   return Surface{"right-wall", ContactSurface(right_wall(), d), "", 0.0, {}, bodycontact::default_contact_law()};
 }
 
-/// The table interpolated independently of ContactLaw::table_force.
-double expected_table(const bodycontact::ContactLaw& law, double delta) {
-  double d0 = 0, f0 = 0;
-  for (size_t i = 0; i < law.deflection.size(); ++i) {
-    if (delta <= law.deflection[i] || i + 1 == law.deflection.size())
-      return f0 + (law.force[i] - f0) / (law.deflection[i] - d0) * (delta - d0);
-    d0 = law.deflection[i];
-    f0 = law.force[i];
-  }
-  return 0;
+/// The default censor-point table as documented (docs/model-bodycontact.md,
+/// "Defaults"), typed in: linear from (0, 0) through its points, the last
+/// segment's slope (5 MN/m) beyond.
+double documented_table(double delta) {
+  const double d[] = {0.0, 0.02, 0.05, 0.10, 0.20}, f[] = {0.0, 20e3, 80e3, 250e3, 750e3};
+  int i = 1;
+  while (i < 4 && delta > d[i]) ++i;
+  return f[i - 1] + (f[i] - f[i - 1]) / (d[i] - d[i - 1]) * (delta - d[i - 1]);
 }
 
 TEST(BodyContactSurface, FaceSelectionAndClipping) {
@@ -86,11 +84,12 @@ TEST(BodyContactSurface, StaticPressReturnsTheTableExactly) {
     ASSERT_TRUE(r.inside) << delta;
     ASSERT_TRUE(r.in_contact) << delta;
     EXPECT_NEAR(r.delta, delta, 1e-12);
-    EXPECT_NEAR(r.normal_force, expected_table(s.law, delta), 1e-9 * expected_table(s.law, delta)) << delta;
+    EXPECT_NEAR(r.normal_force, documented_table(delta), 1e-9 * documented_table(delta)) << delta;
     EXPECT_NEAR(r.force_on_body.y(), r.normal_force, 1e-9);  // pushes the body back towards the track (+y)
     EXPECT_DOUBLE_EQ(r.friction_force, 0.0);
   }
-  // The table's own points.
+  // The table's own points, and its slope beyond the last (5 MN/m).
+  EXPECT_NEAR(documented_table(0.3), 1250e3, 1e-6);
   PairResult r;
   evaluate_pair(s, Eigen::Vector3d(0.0, -2.15, 1.712), at_rest, query, r);
   EXPECT_NEAR(r.normal_force, 80e3, 1e-6);

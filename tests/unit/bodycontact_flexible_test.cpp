@@ -89,7 +89,6 @@ TEST(BodyContactFlexible, ContactOnAShellWallLoadsItsModesOppositely) {
   bc::add_body_contact_forces(*model.body_contact, model.train, 0.0, x, v, scratch, Q);
 
   const size_t surfaces = model.body_contact->surfaces.size();
-  const bc::Surface& right = model.body_contact->surfaces[1];
   int pressed = 0;
   for (size_t p = 0; p < model.body_contact->points.size(); ++p) {
     const bc::PairResult& pair = scratch.pairs[p * surfaces + 1];
@@ -98,7 +97,9 @@ TEST(BodyContactFlexible, ContactOnAShellWallLoadsItsModesOppositely) {
     if (!pair.in_contact) continue;
     ++pressed;
     EXPECT_NEAR(pair.delta, penetration, 1e-12);
-    EXPECT_DOUBLE_EQ(pair.normal_force, right.law.table_force(pair.delta));
+    // The default table at 3 cm (docs/model-bodycontact.md): 20 kN at 2 cm,
+    // 80 kN at 5 cm, linear between: 40 kN.
+    EXPECT_NEAR(pair.normal_force, 40e3, 1e-9 * 40e3);
   }
   EXPECT_EQ(pressed, 2);  // C3 and C4, the right corners
 
