@@ -48,7 +48,7 @@ TEST(ExcitationElCentro, ReaderHonoursTheHeaderCount) {
   std::size_t at = 0;
   for (std::size_t i = 0; i < samples.values.size(); ++i)
     if (std::abs(samples.values[i]) > peak) peak = std::abs(samples.values[i]), at = i;
-  expect_case({"E1", "E1 peak |a|", 0.31882, peak / kStandardGravity, "g", 0.0, false, Reference::Published,
+  expect_case({"E1", "E1 peak acceleration (absolute)", 0.31882, peak / kStandardGravity, "g", 0.0, false, Reference::Published,
                "the record file: sample 102, -0.31882 g", 5});
   expect_case({"E1", "E1 time of the peak", 2.02, static_cast<double>(at) * samples.step, "s", 1e-12, false,
                Reference::Published, "the record file: sample 102 at 0.02 s", 4});

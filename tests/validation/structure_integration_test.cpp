@@ -69,7 +69,7 @@ TEST(StructureExactIntegration, HalfSinePulseAgainstTheClosedFormAndNewmark) {
     max_newmark_difference = std::max(max_newmark_difference, std::abs(q(0) - qn(0)));
     max_q = std::max(max_q, std::abs(closed_form(t1)));
   }
-  expect_case({"C-integration", "C exact modal integration, half-sine pulse, Δt = 1e-3 s: max|q − q_closed| / max|q|",
+  expect_case({"C-integration", "C exact modal integration, half-sine pulse, Δt = 1e-3 s: largest error / peak q",
                0.0, max_difference / max_q, "", 1e-5, false, Reference::ClosedForm,
                "SDOF under a half-sine pulse (Chopra §3.2, §4.8)", 2});
   EXPECT_LT(max_newmark_difference / max_q, 2e-7);
