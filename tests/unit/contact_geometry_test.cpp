@@ -7,8 +7,11 @@
 #include <cstdio>
 
 #include "contact/wheel_rail.hpp"
+#include "support/validation_record.hpp"
 
 using namespace quakerail::contact;
+using quakerail::testing::expect_case;
+using quakerail::testing::Reference;
 
 namespace {
 const ContactGeometryTable& shinkansen() {
@@ -24,27 +27,34 @@ double equivalent_conicity(const ContactGeometryTable& t, double amplitude) {
 }
 }  // namespace
 
-// b0 = 1.360/2 + taping line 66.5 mm = 0.7465 m (docs/model-contact.md, "Profiles");
-// u_F ≈ 70 mm, the shift at which the wheel's back face passes the rail head
-// centreline (docs/model-contact.md, "Contact-geometry tables").
+// b0 = 1.360/2 + taping line 66.5 mm = 0.7465 m by construction (the arc tread is
+// tilted so that the nominal contact lies on the taping line; docs/model-contact.md,
+// "Profiles"): tolerance 1e-5 m. The flangeway clearance and u_F (the shift at
+// which the wheel's back face passes the rail head centreline) are values of our
+// reconstructed profiles, pinned at their printed precision.
 TEST(ContactGeometry, DerivedShinkansenNumbers) {
   const auto& t = shinkansen();
-  std::printf("b0 = %.5f m, u_F = %.5f m, u_G = %.5f m, flangeway clearance = %.5f m, lambda_eq(3 mm) = %.4f\n",
-              t.nominal_half_spacing(), t.derived_field_limit(), t.derived_gauge_limit(), t.flangeway_clearance(),
-              equivalent_conicity(t, 0.003));
-  EXPECT_NEAR(t.nominal_half_spacing(), 0.7465, 5e-4);
-  EXPECT_NEAR(t.derived_field_limit(), 0.070, 2e-3);
+  std::printf("b0 = %.6f m, u_F = %.4f mm, u_G = %.5f m, flangeway clearance = %.4f mm, lambda_eq(3 mm) = %.5f\n",
+              t.nominal_half_spacing(), 1e3 * t.derived_field_limit(), t.derived_gauge_limit(),
+              1e3 * t.flangeway_clearance(), equivalent_conicity(t, 0.003));
+  expect_case({"A-geometry", "Default profiles, contact half-spacing b0", 1.360 / 2 + 0.0665, t.nominal_half_spacing(),
+               "m", 1e-5, false, Reference::ClosedForm, "back-to-back/2 + taping line 66.5 mm", 5});
+  const std::string pinned = "regression: pinned from 552af66";
+  expect_case({"A-geometry", "Default profiles, flangeway clearance", 8.06, 1e3 * t.flangeway_clearance(), "mm", 0.01,
+               false, Reference::Regression, pinned, 3});
+  expect_case({"A-geometry", "Default profiles, u_F (back face over the rail head centreline)", 69.63,
+               1e3 * t.derived_field_limit(), "mm", 0.01, false, Reference::Regression, pinned});
   EXPECT_LT(t.derived_gauge_limit(), 0.0);
-  EXPECT_GT(t.flangeway_clearance(), 0.003);
-  EXPECT_LT(t.flangeway_clearance(), 0.015);
 }
 
-// The arc tread is usually quoted with an effective conicity ≈ 0.06 (about 1:16;
-// docs/model-contact.md, "Contact-geometry tables", which reports 0.051 for these
-// profiles); we measure it (tolerance 0.015 reflects that "≈", not a fit; the
-// value is printed above).
+// Equivalent conicity (r(+3 mm) − r(−3 mm))/6 mm of our reconstructed arc tread on
+// JIS 60: a regression value, at its printed precision (1e-4). The ≈ 0.06 (about
+// 1:16) usually quoted for the Shinkansen arc tread is not reached: a known gap
+// of the reconstructed profiles (docs/validation.md A), not tuned away.
 TEST(ContactGeometry, ShinkansenEquivalentConicity) {
-  EXPECT_NEAR(equivalent_conicity(shinkansen(), 0.003), 0.06, 0.015);
+  expect_case({"A-geometry", "Default profiles, equivalent conicity at 3 mm", 0.0506,
+               equivalent_conicity(shinkansen(), 0.003), "", 1e-4, false, Reference::Regression,
+               "regression: pinned from 552af66", 3});
 }
 
 // A cone on a crowned rail changes its rolling radius by exactly λ·d_y (tolerance 1e-3).
@@ -71,7 +81,10 @@ TEST(ContactGeometry, RiseSteepOnFlangeAndContactAngleSeventy) {
   t.lookup(d_y, g);
   ASSERT_TRUE(g[kFlangeZone].exists);
   EXPECT_GT(t.rise_slope(kFlangeZone, d_y), 1.0);
-  EXPECT_NEAR(g[kFlangeZone].contact_angle * 180 / M_PI, 70.0, 0.1);  // straight 70° flange face
+  // The straight 70° flange face of the profile's construction (docs/model-contact.md, "Profiles").
+  expect_case({"A-geometry", "Default profiles, contact angle on the flange face", 70.0,
+               g[kFlangeZone].contact_angle * 180 / M_PI, "°", 0.01, false, Reference::ClosedForm,
+               "the profile's 70° flange face"});
   EXPECT_LT(g[kFlangeZone].lateral_position, -0.02);  // flange lies towards the back face
 }
 
@@ -91,5 +104,12 @@ TEST(ContactGeometry, ManchesterProfilesBuild) {
     for (const auto& z : g) if (z.exists) max_angle = std::max(max_angle, z.contact_angle);
   }
   EXPECT_NEAR(max_angle * 180 / M_PI, 70.0, 2.0);
-  EXPECT_NEAR(t.nominal_half_spacing(), 0.750, 6e-3);
+  // Values of this code on the benchmark's files, pinned at their printed precision.
+  const std::string pinned = "regression: pinned from 552af66";
+  expect_case({"A-geometry", "S1002/UIC60, contact half-spacing b0", 0.7548, t.nominal_half_spacing(), "m", 1e-4, false,
+               Reference::Regression, pinned});
+  expect_case({"A-geometry", "S1002/UIC60, flangeway clearance", 5.30, 1e3 * t.flangeway_clearance(), "mm", 0.01, false,
+               Reference::Regression, pinned, 3});
+  expect_case({"A-geometry", "S1002/UIC60, equivalent conicity at 3 mm", 0.1607, equivalent_conicity(t, 0.003), "",
+               1e-4, false, Reference::Regression, pinned});
 }

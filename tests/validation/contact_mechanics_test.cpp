@@ -50,27 +50,32 @@ TEST(ContactValidation, HertzSphereLimit) {
 }
 
 // A2: Kalker's table at ν = 0.25 (Kalker 1990, Table E.3, as copied in Vollebregt's
-// CONTACT, src/m_hertz.f90; docs/model-contact.md, "Creep forces"), rows at table points, 1e-9.
+// CONTACT, src/m_hertz.f90; docs/model-contact.md, "Creep forces"), rows at table
+// points: the code must return the table's entries, 1e-9 (round-off); one row per
+// coefficient, its largest deviation over the nine points.
 TEST(ContactValidation, A2KalkerTableAtNuQuarter) {
+  using quakerail::testing::expect_case;
+  using quakerail::testing::Reference;
   struct R { double g, c11, c22, c23, c33; };
   const R a_over_b[] = {{0.1, 3.31, 2.52, 0.473, 8.28}, {0.5, 3.62, 3.01, 0.929, 1.93}, {1.0, 4.12, 3.67, 1.47, 1.19},
                         {0.3, 3.44, 2.75, 0.715, 2.96}, {0.8, 3.91, 3.41, 1.25, 1.37}};
-  for (const auto& r : a_over_b) {
-    const auto c = kalker_coefficients(r.g, 0.25);
-    EXPECT_NEAR(c.c11, r.c11, 1e-9) << r.g;
-    EXPECT_NEAR(c.c22, r.c22, 1e-9) << r.g;
-    EXPECT_NEAR(c.c23, r.c23, 1e-9) << r.g;
-    EXPECT_NEAR(c.c33, r.c33, 1e-9) << r.g;
-  }
   const R b_over_a[] = {{0.9, 4.22, 3.81, 1.59, 1.11}, {0.5, 5.10, 4.90, 2.62, 0.819}, {0.1, 11.7, 12.8, 14.6, 0.526},
                         {0.2, 7.78, 8.14, 6.63, 0.601}};
-  for (const auto& r : b_over_a) {
-    const auto c = kalker_coefficients(1 / r.g, 0.25);
-    EXPECT_NEAR(c.c11, r.c11, 1e-9) << r.g;
-    EXPECT_NEAR(c.c22, r.c22, 1e-9) << r.g;
-    EXPECT_NEAR(c.c23, r.c23, 1e-9) << r.g;
-    EXPECT_NEAR(c.c33, r.c33, 1e-9) << r.g;
-  }
+  double worst[4] = {0, 0, 0, 0};
+  auto check = [&](const R& r, double g) {
+    const auto c = kalker_coefficients(g, 0.25);
+    const double d[4] = {c.c11 - r.c11, c.c22 - r.c22, c.c23 - r.c23, c.c33 - r.c33};
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_NEAR(d[i], 0.0, 1e-9) << "g " << g << ", coefficient " << i;
+      if (std::abs(d[i]) > std::abs(worst[i])) worst[i] = d[i];
+    }
+  };
+  for (const auto& r : a_over_b) check(r, r.g);
+  for (const auto& r : b_over_a) check(r, 1 / r.g);
+  const char* names[4] = {"C11", "C22", "C23", "C33"};
+  for (int i = 0; i < 4; ++i)
+    expect_case({"A2", std::string("A2 Kalker ν = 0.25, ") + names[i] + " − table, largest of 9 points", 0.0, worst[i], "",
+                 1e-9, false, Reference::Published, "Kalker (1990) table E.3, a/b = 0.1–1 and b/a = 0.1–0.9"});
 }
 
 // Interpolation: linear in g between rows, ν = 0.3 lies between the 0.25 and 0.5 columns.
@@ -103,55 +108,100 @@ TEST(ContactValidation, A2KalkerSmallGLimits) {
   }
 }
 
-// A3: Shen–Hedrick–Elkins check points, tolerance 1e-4.
+// A3: Shen–Hedrick–Elkins saturation (Shen, Hedrick & Elkins 1983), its check
+// points typed to 4 digits: tolerance 5e-5, half a unit of the last digit.
 TEST(ContactValidation, A3SaturationCheckPoints) {
-  EXPECT_NEAR(shen_hedrick_elkins(0.5), 0.4213, 1e-4);
-  EXPECT_NEAR(shen_hedrick_elkins(1.0), 0.7037, 1e-4);
-  EXPECT_NEAR(shen_hedrick_elkins(2.0), 0.9630, 1e-4);
-  EXPECT_NEAR(shen_hedrick_elkins(3.0), 1.0, 1e-4);
+  using quakerail::testing::expect_case;
+  using quakerail::testing::Reference;
+  const std::string source = "Shen, Hedrick & Elkins (1983), x − x²/3 + x³/27, 1 from x = 3";
+  for (const auto& [x, published] : {std::pair{0.5, 0.4213}, {1.0, 0.7037}, {2.0, 0.9630}, {3.0, 1.0}}) {
+    char id[64];
+    std::snprintf(id, sizeof id, "A3 Shen–Hedrick–Elkins, x = %g", x);
+    expect_case({"A3", id, published, shen_hedrick_elkins(x), "", 5e-5, false, Reference::Published, source});
+  }
   EXPECT_NEAR(shen_hedrick_elkins(7.0), 1.0, 1e-12);
 }
 
 // A4: Nadal through the contact law. The left wheel of the Shinkansen profile is put
-// on its 70° flange face (single-point contact), with a positive angle of attack
+// on its flange (single-point contact), with a positive angle of attack
 // (ψ = 0.02 rad) so the flange slides downwards relative to the rail and the
 // saturated creep force on the wheel acts up the flange: the climbing limit.
-// Q/P must equal (tan γ − μ)/(1 + μ tan γ): 1.342 at 70°, μ = 0.3; tolerance 1e-3.
+// Q/P, read from the forces the law returns, must equal Nadal's
+// (tan γ − μ)/(1 + μ tan γ), evaluated here at the typed angle; tolerance 1e-3.
+// 70°: the profile's straight flange face. 68° and 60°: the profile has no
+// such face; they lie on its flange-root fillet (R15 against the rail's R13
+// gauge corner), where the contact angle rises with d_y, so the wheel is put
+// at the d_y where the table's contact angle is that value (bisection).
+namespace {
+
+struct NadalRun {
+  double q_over_p = NAN, q_over_p_right = NAN, gamma = NAN;
+};
+
+NadalRun nadal_through_the_law(double mu, double gamma_target) {
+  WheelRailParameters p;
+  p.friction = mu;
+  auto table = ContactGeometryTable::build(make_shinkansen_arc_wheel(), make_jis60_rail(), TrackGauge{}, p);
+  double d_y = table.flangeway_clearance() + 0.002;  // on the straight 70° face
+  ContactGeometry g;
+  if (gamma_target < 69.9 * M_PI / 180) {
+    // The fillet lies within 0.6 mm past the clearance (angle 42° → 70°).
+    double lo = table.flangeway_clearance(), hi = table.flangeway_clearance() + 0.0006;
+    for (int i = 0; i < 60; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      table.lookup(mid, g);
+      (g[kFlangeZone].exists && g[kFlangeZone].contact_angle > gamma_target ? hi : lo) = mid;
+    }
+    d_y = 0.5 * (lo + hi);
+  }
+  table.lookup(d_y, g);
+  NadalRun out;
+  EXPECT_TRUE(g[kFlangeZone].exists);
+  if (!g[kFlangeZone].exists) return out;
+  // The tread stays clear of the rail under the 0.1 mm approach on the flange.
+  EXPECT_FALSE(g[kTreadZone].exists && g[kTreadZone].rise > g[kFlangeZone].rise - 1.2e-4);
+  WheelRailContact contact(std::move(table), p);
+  WheelRailKinematics k;
+  k.d_y = d_y;
+  k.d_z = g[kFlangeZone].rise - 1e-4;  // 0.1 mm vertical approach on the flange only
+  k.speed = 10.0;
+  k.spin = k.speed / g[kFlangeZone].rolling_radius;  // no longitudinal creep at the flange
+  k.yaw = 0.02;
+  k.side = +1;
+  WheelRailForces f;
+  contact.evaluate(k, f);
+  EXPECT_TRUE(f.flange_contact);
+  EXPECT_EQ(f.normal_force[kTreadZone], 0.0);
+  out.gamma = g[kFlangeZone].contact_angle;
+  out.q_over_p = f.rail_lateral_force / f.rail_vertical_force;
+  // The mirrored right wheel.
+  k.side = -1;
+  k.yaw = -0.02;
+  WheelRailForces right;
+  contact.evaluate(k, right);
+  out.q_over_p_right = right.rail_lateral_force / right.rail_vertical_force;
+  return out;
+}
+
+}  // namespace
+
 TEST(ContactValidation, A4NadalOnTheFlange) {
-  for (double mu : {0.30, 0.36}) {
-    WheelRailParameters p;
-    p.friction = mu;
-    auto table = ContactGeometryTable::build(make_shinkansen_arc_wheel(), make_jis60_rail(), TrackGauge{}, p);
-    const double d_y = table.flangeway_clearance() + 0.002;
-    ContactGeometry g;
-    table.lookup(d_y, g);
-    ASSERT_TRUE(g[kFlangeZone].exists);
-    ASSERT_FALSE(g[kTreadZone].exists && g[kTreadZone].rise > g[kFlangeZone].rise - 2e-4);
-    WheelRailContact contact(std::move(table), p);
-    WheelRailKinematics k;
-    k.d_y = d_y;
-    k.d_z = g[kFlangeZone].rise - 1e-4;  // 0.1 mm vertical approach on the flange only
-    k.speed = 10.0;
-    k.spin = k.speed / g[kFlangeZone].rolling_radius;  // no longitudinal creep at the flange
-    k.yaw = 0.02;
-    k.side = +1;
-    WheelRailForces f;
-    contact.evaluate(k, f);
-    ASSERT_TRUE(f.flange_contact);
-    EXPECT_EQ(f.normal_force[kTreadZone], 0.0);
-    const double gamma = g[kFlangeZone].contact_angle;
-    const double nadal_at_gamma = (std::tan(gamma) - mu) / (1 + mu * std::tan(gamma));
-    const double nadal_70 = (std::tan(70 * M_PI / 180) - mu) / (1 + mu * std::tan(70 * M_PI / 180));
-    const double ratio = f.rail_lateral_force / f.rail_vertical_force;
-    std::printf("A4 mu=%.2f: gamma = %.3f deg, Q/P = %.4f, Nadal(70) = %.4f\n", mu, gamma * 180 / M_PI, ratio, nadal_70);
-    EXPECT_NEAR(ratio, nadal_at_gamma, 1e-3);
-    EXPECT_NEAR(ratio, mu == 0.30 ? 1.342 : 1.200, 1e-3);
-    // The mirrored right wheel gives the same Q/P.
-    k.side = -1;
-    k.yaw = -0.02;
-    WheelRailForces right;
-    contact.evaluate(k, right);
-    EXPECT_NEAR(right.rail_lateral_force / right.rail_vertical_force, ratio, 1e-12);
+  using quakerail::testing::expect_case;
+  using quakerail::testing::Reference;
+  struct Case { double degrees, mu; const char* where; };
+  for (const Case c : {Case{70, 0.30, "flange face"}, Case{70, 0.36, "flange face"}, Case{68, 0.25, "flange root"},
+                       Case{60, 0.40, "flange root"}}) {
+    const double gamma = c.degrees * M_PI / 180;
+    const NadalRun run = nadal_through_the_law(c.mu, gamma);
+    const double nadal = (std::tan(gamma) - c.mu) / (1 + c.mu * std::tan(gamma));
+    std::printf("A4 %g deg (%s), mu = %.2f: table angle %.4f deg, Q/P = %.5f, Nadal %.5f\n", c.degrees, c.where, c.mu,
+                run.gamma * 180 / M_PI, run.q_over_p, nadal);
+    EXPECT_NEAR(run.gamma, gamma, c.degrees == 70 ? 0.1 * M_PI / 180 : 1e-6);
+    char id[96];
+    std::snprintf(id, sizeof id, "A4 Nadal Q/P, %g° (%s), μ = %.2f", c.degrees, c.where, c.mu);
+    expect_case({"A4", id, nadal, run.q_over_p, "", 1e-3, false, Reference::ClosedForm,
+                 "Nadal (1908), (tan γ − μ)/(1 + μ tan γ)"});
+    EXPECT_NEAR(run.q_over_p_right, run.q_over_p, 1e-12) << "the mirrored right wheel";
   }
 }
 
@@ -198,9 +248,15 @@ TEST(ContactValidation, FastenerInSeriesWithTheTread) {
   on_soft.evaluate(k, f);
   std::printf("fastener: gamma %.3f deg, rail deflection %.4f mm (P/k_z %.4f mm), %d Newton iterations\n",
               gamma * 180 / M_PI, -1e3 * f.rail_deflection_vertical, 1e3 * load / k_z, f.fastener_iterations);
-  EXPECT_NEAR(f.vertical, load, 1e-6 * load);
-  EXPECT_NEAR(-f.rail_deflection_vertical, load / k_z, 1e-6 * load / k_z);
-  EXPECT_NEAR(f.rail_deflection_lateral, std::sin(gamma) * H / k_y, 1e-6 * load / k_y);
+  using quakerail::testing::expect_case;
+  using quakerail::testing::Reference;
+  const std::string source = "springs in series: Hertz approach + rail deflection, k_y 50, k_z 140 MN/m";
+  expect_case({"A-fastener", "Fastener, tread at 60 kN: load carried at δ_Hertz + spring deflection", load / 1e3,
+               f.vertical / 1e3, "kN", 1e-6, true, Reference::ClosedForm, source});
+  expect_case({"A-fastener", "Fastener, tread: rail head vertical deflection P/k_z", 1e3 * load / k_z,
+               -1e3 * f.rail_deflection_vertical, "mm", 1e-6, true, Reference::ClosedForm, source});
+  expect_case({"A-fastener", "Fastener, tread: rail head lateral deflection sin γ·H/k_y", 1e3 * std::sin(gamma) * H / k_y,
+               1e3 * f.rail_deflection_lateral, "mm", 1e-6 * 1e3 * load / k_y, false, Reference::ClosedForm, source});
   EXPECT_GT(f.fastener_iterations, 0);
   EXPECT_LT(f.fastener_iterations, 20);
   // Incremental stiffness at the static load.
@@ -218,7 +274,9 @@ TEST(ContactValidation, FastenerInSeriesWithTheTread) {
   const double expected = 1 / (1 / k_hertz + 1 / k_z);
   std::printf("fastener: Hertz %.4g N/m, in series with %.4g N/m: %.4g (expected %.4g)\n", k_hertz, k_z, k_soft,
               expected);
-  EXPECT_NEAR(k_soft, expected, 5e-3 * expected);
+  // Tolerance 0.5 %: the series value leaves out the 2° contact angle's lateral share.
+  expect_case({"A-fastener", "Fastener, tread: incremental stiffness, 1/(1/k_Hertz + 1/k_z)", expected, k_soft, "N/m",
+               5e-3, true, Reference::ClosedForm, "springs in series, k_Hertz = dP/dδ of the rigid law"});
   // A support 10⁶ times stiffer gives the rigid law back.
   WheelRailParameters stiff;
   stiff.rail_lateral_compliance = 1e-6 / k_y;
@@ -257,7 +315,10 @@ TEST(ContactValidation, FastenerInSeriesWithTheFlange) {
   const double hertz_approach = fr.normal_approach[kFlangeZone] - a * H;
   EXPECT_NEAR(fs.normal_approach[kFlangeZone], hertz_approach, 1e-12);
   const double relative = hertz_approach / g[kFlangeZone].hertz_constant;
-  EXPECT_NEAR(H, relative * std::sqrt(relative), 1e-9 * H);
+  quakerail::testing::expect_case({"A-fastener", "Fastener, 70° flange: H against the Hertz law at the reduced approach",
+                                   1e-3 * relative * std::sqrt(relative), 1e-3 * H, "kN", 1e-9, true,
+                                   quakerail::testing::Reference::ClosedForm,
+                                   "springs in series along the flange normal, H = (δ_Hertz/c)^(3/2)"});
   std::printf("fastener on the flange (%.1f deg): H %.1f kN on a rigid rail, %.1f kN on its fastening; the rail "
               "head moves %.3f mm to the field side\n",
               gamma * 180 / M_PI, 1e-3 * fr.normal_force[kFlangeZone], 1e-3 * H, 1e3 * fs.rail_deflection_lateral);
@@ -332,3 +393,4 @@ TEST(ContactValidation, PostDerailmentLateralImpactOnRailSide) {
   EXPECT_NEAR(f.lateral, c.parameters().stiffness * 1e-3, 1e-3 * c.parameters().stiffness * 1e-3);
   EXPECT_NEAR(f.rail_lateral_force, -f.lateral, 1e-9);
 }
+
