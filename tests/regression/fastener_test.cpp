@@ -10,6 +10,7 @@
 #include "scene/document.hpp"
 #include "solver/model.hpp"
 #include "simulation/simulation.hpp"
+#include "support/validation_record.hpp"
 
 namespace {
 
@@ -30,29 +31,39 @@ const char* kPaperSine = R"(  <excitation><lateral><sine frequency="1 Hz" amplit
 
 // Source: a spring under a static load. Running undisturbed, each rail head
 // sits the wheel's static load over the vertical stiffness below its
-// unloaded position: P/k_z (the contact angle's share cos²γ of the normal
-// force on 2° treads moves it by less than 0.2 %); tolerance 0.5 %.
+// unloaded position: P/k_z. Measured −0.03 % (the vertical share of the
+// tread's creep forces); tolerance 0.1 %.
 TEST(FastenerRegression, RailHeadsSitOnTheirSpringsUnderTheStaticLoad) {
   const auto model = scene_with(kFastened, "", 0.5);
   ASSERT_TRUE(model.track.has_fastener());
   quakerail::solver::Simulation s(model);
   ASSERT_EQ(s.run().status, quakerail::solver::RunStatus::Completed);
   const auto& h = s.history();
+  double worst_expected = 0.0, worst_got = 0.0;
   for (const auto& wheel : model.train.wheels) {
     const int z = h.channel_index(wheel.name + ".fastener-z"), y = h.channel_index(wheel.name + ".fastener-y");
     ASSERT_GE(z, 0);
     ASSERT_GE(y, 0);
     const double got = -h.value(h.rows() - 1, z), expected = wheel.static_load / 140e6;
-    EXPECT_NEAR(got, expected, 5e-3 * expected) << wheel.name;
+    std::printf("%s: rail head %.5f mm, P/k_z %.5f mm, %+.3e\n", wheel.name.c_str(), 1e3 * got, 1e3 * expected,
+                got / expected - 1);
+    if (std::abs(got / expected - 1) >= std::abs(worst_got / worst_expected - 1) || worst_expected == 0)
+      worst_expected = expected, worst_got = got;
     // The tread's contact angle pushes each rail outwards (field side) a little.
     EXPECT_GT(wheel.side * h.value(h.rows() - 1, y), 0.0) << wheel.name;
     EXPECT_LT(std::abs(h.value(h.rows() - 1, y)), 0.1 * expected) << wheel.name;
   }
+  quakerail::testing::expect_case({"A-fastener", "Fastener, whole run: rail head under the static load, worst of 8 wheels",
+                                   1e3 * worst_expected, 1e3 * worst_got, "mm", 1e-3, true,
+                                   quakerail::testing::Reference::ClosedForm, "P/k_z, k_z = 140 MN/m"});
 }
 
 // The paper's excitation on fastened rails: the lateral restraint yields under
-// the flange, by the same amount in both engines while they agree (to 1.1 s;
-// measured 2.530 / 2.526 mm). At 3.8 m/s² the car is at its derailment
+// the flange, by the same amount in both engines while they agree (to 1.1 s).
+// The largest deflection is pinned (a regression value of this code, 2.530 /
+// 2.526 mm) to 0.005 mm, 0.2 %: a change as large as the two engines' own
+// difference is a change of the result; the engines must agree to 0.5 %
+// (measured 0.16 %). At 3.8 m/s² the car is at its derailment
 // threshold on these rails and the engines part in the second cycle's flange
 // climb (docs/validation.md G): in this version Bullet derails the car at
 // 1.78 s and the modal solver does not in 8 s (with the vertical dampers at
@@ -85,12 +96,16 @@ TEST(FastenerRegression, PaperExcitationOnFastenedRails) {
     std::printf("[fastener] %s: first derailment %.4f s (rigid support %.4f s); largest lateral rail deflection "
                 "before 1.1 s %.3f mm\n", method.c_str(), t_fastened, t_rigid, 1e3 * largest);
     EXPECT_GT(t_rigid, 0.0) << method;
-    // A flange force of 10–40 kN on 50 MN/m: tenths of a millimetre to a millimetre or two.
-    EXPECT_GT(largest, 0.1e-3) << method;
-    EXPECT_LT(largest, 5e-3) << method;
+    quakerail::testing::expect_case({"A-fastener", "Fastener, paper excitation: largest lateral rail deflection to 1.1 s, " + method,
+                                     engine == quakerail::solver::Method::Newmark ? 2.530 : 2.526, 1e3 * largest, "mm",
+                                     0.005, false, quakerail::testing::Reference::Regression,
+                                     "pinned from 552af66"});
     deflection[k++] = largest;
   }
-  EXPECT_NEAR(deflection[1], deflection[0], 0.01 * deflection[0]) << "the engines agree to 1.1 s";
+  quakerail::testing::expect_case({"A-fastener", "Fastener, paper excitation: bullet against newmark, the same deflection",
+                                   1e3 * deflection[0], 1e3 * deflection[1], "mm", 5e-3, true,
+                                   quakerail::testing::Reference::PeerCode,
+                                   "the Newmark solver on the same scene (Bullet's integrator, the same laws)"});
 }
 
 }  // namespace

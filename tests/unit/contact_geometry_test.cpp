@@ -39,7 +39,7 @@ TEST(ContactGeometry, DerivedShinkansenNumbers) {
               1e3 * t.flangeway_clearance(), equivalent_conicity(t, 0.003));
   expect_case({"A-geometry", "Default profiles, contact half-spacing b0", 1.360 / 2 + 0.0665, t.nominal_half_spacing(),
                "m", 1e-5, false, Reference::ClosedForm, "back-to-back/2 + taping line 66.5 mm", 5});
-  const std::string pinned = "regression: pinned from 552af66";
+  const std::string pinned = "pinned from 552af66";
   expect_case({"A-geometry", "Default profiles, flangeway clearance", 8.06, 1e3 * t.flangeway_clearance(), "mm", 0.01,
                false, Reference::Regression, pinned, 3});
   expect_case({"A-geometry", "Default profiles, u_F (back face over the rail head centreline)", 69.63,
@@ -54,7 +54,7 @@ TEST(ContactGeometry, DerivedShinkansenNumbers) {
 TEST(ContactGeometry, ShinkansenEquivalentConicity) {
   expect_case({"A-geometry", "Default profiles, equivalent conicity at 3 mm", 0.0506,
                equivalent_conicity(shinkansen(), 0.003), "", 1e-4, false, Reference::Regression,
-               "regression: pinned from 552af66", 3});
+               "pinned from 552af66", 3});
 }
 
 // A cone on a crowned rail changes its rolling radius by exactly λ·d_y (tolerance 1e-3).
@@ -105,7 +105,7 @@ TEST(ContactGeometry, ManchesterProfilesBuild) {
   }
   EXPECT_NEAR(max_angle * 180 / M_PI, 70.0, 2.0);
   // Values of this code on the benchmark's files, pinned at their printed precision.
-  const std::string pinned = "regression: pinned from 552af66";
+  const std::string pinned = "pinned from 552af66";
   expect_case({"A-geometry", "S1002/UIC60, contact half-spacing b0", 0.7548, t.nominal_half_spacing(), "m", 1e-4, false,
                Reference::Regression, pinned});
   expect_case({"A-geometry", "S1002/UIC60, flangeway clearance", 5.30, 1e3 * t.flangeway_clearance(), "mm", 0.01, false,

@@ -200,7 +200,7 @@ TEST(ContactValidation, A4NadalOnTheFlange) {
     char id[96];
     std::snprintf(id, sizeof id, "A4 Nadal Q/P, %g° (%s), μ = %.2f", c.degrees, c.where, c.mu);
     expect_case({"A4", id, nadal, run.q_over_p, "", 1e-3, false, Reference::ClosedForm,
-                 "Nadal (1908), (tan γ − μ)/(1 + μ tan γ)"});
+                 "Nadal (1908), (tan γ − μ)/(1 + μ tan γ)", 5});
     EXPECT_NEAR(run.q_over_p_right, run.q_over_p, 1e-12) << "the mirrored right wheel";
   }
 }

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "newmark/newmark.hpp"
+#include "support/validation_record.hpp"
 
 using quakerail::solver::NewmarkIntegrator;
 using quakerail::solver::NewmarkSettings;
@@ -107,12 +108,13 @@ double mean_period_from_zero_crossings(const History& h, int* crossings) {
 // E = ½ m u̇² + ½ k u² of a linear undamped system exactly, so E must stay at
 // E(0) over the 5000 periods, up to what the iteration leaves:
 //  - reference = true c, k: the first iterate is the Newmark solution, E is
-//    conserved to round-off: tolerance 1e-9 relative;
+//    conserved to round-off (measured ≤ 8e-13): tolerance 1e-11 relative;
 //  - reference = 0: the fixed point x ← x − (a0·m)⁻¹·R(x) contracts by
 //    ρ = (ωΔt)²/4 per iteration and stops when the change falls below
 //    tol·|Δx|, leaving an error of about ρ/(1−ρ)·tol·|Δx| per step, of one sign;
 //    over N steps E can drift by about N·2·tol·ρ/(1−ρ)·ωΔt, which is 1.6e-7 at
-//    Δt/T = 0.05 (the largest N) with tol = 1e-10: tolerance 1e-6 relative.
+//    Δt/T = 0.05 (the largest N) with tol = 1e-10 (measured 5.4e-8): tolerance
+//    3e-7 relative, about twice the estimate.
 // The iteration tolerance is set to 1e-10 here: with the default 1e-7 the same
 // estimate gives a drift of the order of 1e-4 on the fixed-point path over
 // these 1e5 steps (measured 0.9e-4 and 1.6e-4 at Δt/T = 0.05 and 0.10), which
@@ -152,9 +154,16 @@ TEST(NewmarkValidation, D1PeriodElongationAndNoAmplitudeDecay) {
                   worst_energy_change, h.max_iterations, h.subdivided_steps);
       EXPECT_EQ(h.subdivided_steps, 0);
       EXPECT_GE(crossings, static_cast<int>(2 * periods / closed_form) - 2);
-      EXPECT_NEAR(ratio, closed_form, 1e-5) << "dt/T = " << c.step_ratio << ", " << name(reference);
-      EXPECT_LT(worst_energy_change, reference == Reference::True ? 1e-9 : 1e-6)
-          << "dt/T = " << c.step_ratio << ", " << name(reference);
+      using quakerail::testing::expect_case;
+      char id[128];
+      std::snprintf(id, sizeof id, "D1 period elongation T̄/T, Δt/T = %.2f (table %.5f), %s", c.step_ratio, c.table,
+                    name(reference));
+      expect_case({"D", id, closed_form, ratio, "", 1e-5, false, quakerail::testing::Reference::ClosedForm,
+                   "ωΔt/(2·atan(ωΔt/2)) (Hughes §9.3; Chopra §5.5)", 7});
+      std::snprintf(id, sizeof id, "D1 largest energy change E/E0 − 1 over 5000 periods, Δt/T = %.2f, %s", c.step_ratio,
+                    name(reference));
+      expect_case({"D", id, 0.0, worst_energy_change, "", reference == Reference::True ? 1e-11 : 3e-7, false,
+                   quakerail::testing::Reference::ClosedForm, "the trapezoidal rule conserves E exactly", 2});
     }
   }
 }
@@ -166,8 +175,9 @@ TEST(NewmarkValidation, D1PeriodElongationAndNoAmplitudeDecay) {
 // m = 0.2533 kip·s²/in, k = 10 kip/in, ζ = 0.05 (c = 2ζ·sqrt(k m)),
 // p = 10·sin(πt/0.6) kip for t ≤ 0.6 s and 0 after (the sine is cut at 0.6 s),
 // u(0) = u̇(0) = 0, Δt = 0.1 s. Units are the example's (kip, in, s): the
-// integrator is unit-agnostic. Tolerance 1e-4 in on u, with the integrator's
-// default iteration settings.
+// integrator is unit-agnostic. Tolerance 1e-5 in on u, twice the rounding of
+// the five decimals typed (measured ≤ 4.5e-6 in), with the integrator's default
+// iteration settings.
 TEST(NewmarkValidation, D2ChopraHalfSinePulse) {
   Sdof s;
   s.mass = 0.2533;
@@ -184,7 +194,12 @@ TEST(NewmarkValidation, D2ChopraHalfSinePulse) {
       std::printf("D2 (%s): t = %.1f s  u expected %.5f in, got %.5f in, error %+.1e\n", name(reference),
                   h.time[i + 1], expected[i], h.position[i + 1], h.position[i + 1] - expected[i]);
       EXPECT_NEAR(h.time[i + 1], 0.1 * (i + 1), 1e-12);
-      EXPECT_NEAR(h.position[i + 1], expected[i], 1e-4) << "t = " << 0.1 * (i + 1) << " s, " << name(reference);
+      char id[96];
+      std::snprintf(id, sizeof id, "D2 Chopra half-sine, u at %.1f s, %s", 0.1 * (i + 1), name(reference));
+      quakerail::testing::expect_case({"D", id, expected[i], h.position[i + 1], "in", 1e-5, false,
+                                       quakerail::testing::Reference::Published,
+                                       "Chopra, Dynamics of Structures, Example 5.3 (its data, recomputed to 5 decimals)",
+                                       5});
     }
     EXPECT_EQ(h.subdivided_steps, 0) << name(reference);
   }

@@ -36,9 +36,12 @@
 #include "simulation/simulation.hpp"
 #include "stability/ramp.hpp"
 #include "stability/stability.hpp"
+#include "support/validation_record.hpp"
 
 namespace qs = quakerail::solver;
 namespace st = quakerail::stability;
+using quakerail::testing::expect_case;
+using quakerail::testing::Reference;
 using quakerail::kPi;
 using quakerail::kStandardGravity;
 
@@ -187,7 +190,11 @@ TEST(StabilityValidation, WheelsetOnSpringsCriticalSpeedMatchesWickens) {
                 "%.2f), analysis %.2f km/h, %+.3f %%\n",
                 c.conicity, c.kx / 1e6, c.ky / 1e6, expected * 3.6, textbook * 3.6, got * 3.6,
                 100 * (got / expected - 1));
-    EXPECT_NEAR(got / expected, 1.0, 0.01) << "λ = " << c.conicity;
+    char id[128];
+    std::snprintf(id, sizeof id, "wheelset, λ = %g, k_x %g MN/m at ±1 m, k_y %g MN/m per box (bare textbook %.2f km/h)",
+                  c.conicity, c.kx / 1e6, c.ky / 1e6, textbook * 3.6);
+    expect_case({"B-stability", id, expected * 3.6, got * 3.6, "km/h", 0.01, true, Reference::ClosedForm,
+                 "Wickens (2003), Hurwitz boundary, with roll kinematics", 5});
   }
 }
 
@@ -209,7 +216,11 @@ TEST(StabilityValidation, RigidBogieCriticalSpeedMatchesWickens) {
     const double got = analysed_critical_speed(model, "carbody");
     std::printf("rigid bogie λ = %.2f: closed form %.2f km/h (bare textbook model %.2f), analysis %.2f km/h, %+.3f %%\n",
                 conicity, expected * 3.6, textbook * 3.6, got * 3.6, 100 * (got / expected - 1));
-    EXPECT_NEAR(got / expected, 1.0, 0.01) << "λ = " << conicity;
+    char id[128];
+    std::snprintf(id, sizeof id, "rigid bogie, λ = %g, air springs k_x 1 MN/m at ±1.2 m, k_y 5 MN/m (bare textbook %.2f km/h)",
+                  conicity, textbook * 3.6);
+    expect_case({"B-stability", id, expected * 3.6, got * 3.6, "km/h", 0.01, true, Reference::ClosedForm,
+                 "Wickens (2003), Hurwitz boundary, with roll kinematics", 5});
   }
 }
 
@@ -235,7 +246,10 @@ TEST(StabilityValidation, KinematicFrequencyAtLowSpeedIsKlingels) {
     const double expected = v / wavelength;
     std::printf("Klingel at %.0f km/h: analysis %.5f Hz, V/L %.5f Hz (L = %.3f m), %+.3f %%\n", kmh, lowest, expected,
                 wavelength, 100 * (lowest / expected - 1));
-    EXPECT_NEAR(lowest / expected, 1.0, 0.01) << kmh << " km/h";
+    char id[128];
+    std::snprintf(id, sizeof id, "free coned wheelset, λ = 0.05, kinematic frequency at %g km/h", kmh);
+    expect_case({"B-stability", id, expected, lowest, "Hz", 0.01, true, Reference::ClosedForm,
+                 "Klingel, V/L with L = 2π·sqrt(r0·b0/λ)", 5});
   }
 }
 
@@ -270,7 +284,8 @@ ModalProbe probe_hunting_mode(const qs::Model& model, const st::LinearisedTrain&
 // linear critical speed about 364 km/h. Below (345 km/h) and above (385 km/h)
 // it, the modal coordinate of the least stable hunting mode, projected from
 // the simulated state with the left eigenvector, must grow or decay at the
-// eigenvalue's real part σ: tolerance 5 % of |σ| (the issue's). Both engines.
+// eigenvalue's real part σ: tolerance 0.1 % of |σ|, ten times the measured
+// 0.01 % (the least-squares fit over 3 s). Both engines.
 TEST(StabilityValidation, GrowthAndDecayRatesAgreeWithTheTimeDomain) {
   for (const char* method : {"newmark", "bullet"})
     for (double kmh : {345.0, 385.0}) {
@@ -312,6 +327,10 @@ TEST(StabilityValidation, GrowthAndDecayRatesAgreeWithTheTimeDomain) {
       std::printf("%s at %.0f km/h: eigenvalue σ = %+.4f 1/s (%.3f Hz), time domain %+.4f 1/s, %+.2f %%\n", method,
                   kmh, sigma, probe.eigenvalue.imag() / (2 * kPi), slope, 100 * (slope / sigma - 1));
       EXPECT_EQ(sigma < 0, kmh < 364) << "the speeds must straddle the critical speed";
-      EXPECT_NEAR(slope, sigma, 0.05 * std::abs(sigma)) << method << " at " << kmh << " km/h";
+      char id[128];
+      std::snprintf(id, sizeof id, "time domain against the eigenvalue: σ of the hunting mode at %g km/h, %s", kmh,
+                    method);
+      expect_case({"B-stability", id, sigma, slope, "1/s", 1e-3, true, Reference::ClosedForm,
+                   "the linearised train's eigenvalue (engine/stability)"});
     }
 }

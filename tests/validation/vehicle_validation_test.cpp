@@ -14,6 +14,7 @@
 #include "scene/document.hpp"
 #include "solver/model.hpp"
 #include "simulation/simulation.hpp"
+#include "support/validation_record.hpp"
 
 namespace qs = quakerail::solver;
 namespace qc = quakerail::contact;
@@ -45,8 +46,9 @@ double peak(const qs::Simulation& sim, const std::string& channel) {
 
 // docs/validation.md B3. Source: statics: on straight, level, perfect track a
 // symmetric car at rest (or at constant speed) puts (car body + 2 bogies + 4
-// wheelsets)·g / 8 on every wheel. Tolerance 0.1% (docs/validation.md B) on every
-// wheel's vertical force at the end of 10 s of the undisturbed scene.
+// wheelsets)·g / 8 on every wheel, at the end of 10 s of the undisturbed scene.
+// Tolerance 5e-9 relative, about ten times the residual of the settling that
+// both engines leave (measured 5.9e-10).
 // The expected load is computed here from the masses in the scene file, not
 // from the train model.
 //
@@ -54,10 +56,10 @@ double peak(const qs::Simulation& sim, const std::string& channel) {
 // symmetric and nothing excites them, so every lateral DOF, roll and yaw must
 // stay at zero ("no drift", docs/validation.md B3). Left and right wheels are
 // evaluated by the same code on mirrored inputs, so their lateral forces cancel
-// to the last bit or nearly; the bound asserted is 1e-9 m and 1e-9 rad over the
-// whole 10 s — a millionth of a millimetre, ten orders of magnitude below the
-// flangeway clearance — which admits round-off but no physical drift (any
-// real asymmetry of the forces would grow to micrometres within the run).
+// to the last bit or nearly; the bound asserted is 1e-15 m and 1e-15 rad over the
+// whole 10 s, which admits round-off (measured 0 with the Newmark solver,
+// 8e-18 m with Bullet) but no physical drift (any real asymmetry of the
+// forces would grow to micrometres within the run).
 namespace {
 
 void check_static_equilibrium(const std::string& method) {
@@ -77,12 +79,18 @@ void check_static_equilibrium(const std::string& method) {
   EXPECT_TRUE(sim.events().empty()) << sim.events().size() << " events, first: " << sim.events().front().kind;
 
   ASSERT_EQ(model.train.wheels.size(), 8u);
+  double worst = expected;
   for (const auto& wheel : model.train.wheels) {
     const double got = last_value(sim, wheel.name + ".vertical-force");
     std::printf("B3 (%s) %s: vertical force expected %.2f N, got %.2f N, error %.2e\n", method.c_str(), wheel.name.c_str(),
                 expected, got, got / expected - 1.0);
-    EXPECT_NEAR(got / expected, 1.0, 1e-3) << wheel.name;
+    if (!(std::abs(got - expected) <= std::abs(worst - expected))) worst = got;
   }
+  using quakerail::testing::expect_case;
+  using quakerail::testing::Reference;
+  expect_case({"B", "B3 (" + method + ") static wheel load after 10 s, worst of 8 wheels", expected, worst, "N", 5e-9,
+               true, Reference::ClosedForm, "statics: (car body + 2 bogies + 4 wheelsets)·g/8, masses from the scene",
+               7});
 
   double worst_lateral = 0.0;
   std::string worst_channel;
@@ -94,7 +102,7 @@ void check_static_equilibrium(const std::string& method) {
       worst_lateral = p;
       worst_channel = name;
     }
-    EXPECT_LE(p, 1e-9) << name;
+    EXPECT_LE(p, 1e-15) << name;
   }
   for (const auto& wheel : model.train.wheels) {
     const double p = peak(sim, wheel.name + ".d_y");
@@ -102,10 +110,12 @@ void check_static_equilibrium(const std::string& method) {
       worst_lateral = p;
       worst_channel = wheel.name + ".d_y";
     }
-    EXPECT_LE(p, 1e-9) << wheel.name << ".d_y";
+    EXPECT_LE(p, 1e-15) << wheel.name << ".d_y";
   }
   std::printf("B3 (%s) largest |lateral, roll or yaw| over 10 s: %.3e (%s)\n", method.c_str(), worst_lateral,
               worst_channel.c_str());
+  expect_case({"B", "B3 (" + method + ") largest lateral, roll or yaw displacement, or d_y, over 10 s (m, rad)", 0.0, worst_lateral, "",
+               1e-15, false, Reference::ClosedForm, "mirror symmetry: no lateral motion"});
 }
 
 }  // namespace
@@ -297,7 +307,11 @@ void check_klingel(const std::string& method) {
     EXPECT_NEAR(2 * M_PI * std::sqrt(0.43 * 0.7465 / c.conicity), c.reference_wavelength, 0.005);
     ASSERT_GE(run.crossings, 6) << "conicity " << c.conicity;
     EXPECT_FALSE(run.flange_contact) << "the 2 mm motion must stay on the tread";
-    EXPECT_NEAR(run.wavelength / run.klingel, 1.0, 0.03) << "conicity " << c.conicity;
+    char id[96];
+    std::snprintf(id, sizeof id, "B1 (%s) Klingel wavelength, cone λ = %.2f", method.c_str(), c.conicity);
+    quakerail::testing::expect_case({"B", id, run.klingel, run.wavelength, "m", 0.03, true,
+                                     quakerail::testing::Reference::ClosedForm,
+                                     "Klingel (1883), 2π·sqrt(r0·b0/λ_eq), b0 and λ_eq of the cone on JIS 60"});
   }
 }
 
