@@ -166,7 +166,7 @@ double analysed_critical_speed(const qs::Model& model, const std::string& hold) 
 
 // Wheelset on springs (tests/data/stability/wheelset-on-springs.xml): per axle
 // box kx at 1.0 m and ky, so K_y = 2·ky and K_ψ = 2·kx·1.0². Tolerance 1 %
-// (the issue's); measured 0.2–0.3 %, the rest being the elastic contact's
+// (up to 0.8 % measured in this file); measured 0.2–0.3 %, the rest being the elastic contact's
 // second-order terms (its condensed gravitational stiffness is 27 kN/m against
 // the rigid knife-edge's 2Wκ = 15 kN/m, 2.7 % of K_y).
 TEST(StabilityValidation, WheelsetOnSpringsCriticalSpeedMatchesWickens) {
