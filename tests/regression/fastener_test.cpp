@@ -104,7 +104,7 @@ TEST(FastenerRegression, PaperExcitationOnFastenedRails) {
   }
   quakerail::testing::expect_case({"A-fastener", "Fastener, paper excitation: bullet against newmark, the same deflection",
                                    1e3 * deflection[0], 1e3 * deflection[1], "mm", 5e-3, true,
-                                   quakerail::testing::Reference::PeerCode,
+                                   quakerail::testing::Reference::CrossCheck,
                                    "the Newmark solver on the same scene (Bullet's integrator, the same laws)"});
 }
 

@@ -17,6 +17,7 @@ const char* reference_name(Reference r) {
     case Reference::ClosedForm: return "closed form";
     case Reference::Published: return "published";
     case Reference::PeerCode: return "peer code";
+    case Reference::CrossCheck: return "cross-check";
     case Reference::Regression: return "regression";
   }
   return "?";

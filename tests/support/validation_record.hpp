@@ -16,6 +16,7 @@ enum class Reference {
   ClosedForm,  ///< a formula, evaluated in the test (not with the code's own laws)
   Published,   ///< a published table, figure or benchmark value, typed in
   PeerCode,    ///< another program (SciPy, CalculiX, …) run in or for the test
+  CrossCheck,  ///< another computation of this program (the other engine, the linearisation): agreement, not proof
   Regression,  ///< pinned from an earlier run of this code ("regression: pinned from <commit>")
 };
 

@@ -330,7 +330,7 @@ TEST(StabilityValidation, GrowthAndDecayRatesAgreeWithTheTimeDomain) {
       char id[128];
       std::snprintf(id, sizeof id, "time domain against the eigenvalue: σ of the hunting mode at %g km/h, %s", kmh,
                     method);
-      expect_case({"B-stability", id, sigma, slope, "1/s", 1e-3, true, Reference::ClosedForm,
+      expect_case({"B-stability", id, sigma, slope, "1/s", 1e-3, true, Reference::CrossCheck,
                    "the linearised train's eigenvalue (engine/stability)"});
     }
 }
