@@ -95,7 +95,10 @@ def render(rows):
             obtained = f"**{obtained} (fails)**"
         test = "〃" if row["test"] == previous_test else f"`{row['test']}`"
         previous_test = row["test"]
-        reference = f"{row['reference']}: {row['source']}"
+        source = row["source"]
+        if source.startswith(row["reference"] + ": "):  # "regression: pinned from …" says its kind once
+            source = source[len(row["reference"]) + 2:]
+        reference = f"{row['reference']}: {source}"
         reference_cell = "〃" if reference == previous_reference else reference
         previous_reference = reference
         cells = [row["case"], with_unit(number(row["expected"], row["digits"]), row["unit"]), obtained,
