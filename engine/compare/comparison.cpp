@@ -24,15 +24,19 @@ double first_time(const std::vector<solver::Event>& events, solver::EventKind ki
 
 Comparison compare_runs(const solver::Simulation& a, const solver::Simulation& b, const std::string& name_a,
                         const std::string& name_b, double until) {
+  return compare_histories(a.history(), a.events(), b.history(), b.events(), name_a, name_b, until);
+}
+
+Comparison compare_histories(const solver::TimeHistory& ha, const std::vector<solver::Event>& events_a,
+                             const solver::TimeHistory& hb, const std::vector<solver::Event>& events_b,
+                             const std::string& name_a, const std::string& name_b, double until) {
   Comparison c;
   c.name_a = name_a;
   c.name_b = name_b;
-  const solver::TimeHistory& ha = a.history();
-  const solver::TimeHistory& hb = b.history();
   const int ta = ha.channel_index("time"), tb = hb.channel_index("time");
   const size_t rows = std::min(ha.rows(), hb.rows());
-  if (const solver::Event* d = output::first_derailment(a.events())) c.derailment_a = d->time;
-  if (const solver::Event* d = output::first_derailment(b.events())) c.derailment_b = d->time;
+  if (const solver::Event* d = output::first_derailment(events_a)) c.derailment_a = d->time;
+  if (const solver::Event* d = output::first_derailment(events_b)) c.derailment_b = d->time;
   c.window_end = rows ? std::min(ha.value(rows - 1, ta), hb.value(rows - 1, tb)) : 0.0;
   for (double d : {c.derailment_a, c.derailment_b})
     if (d >= 0.0) c.window_end = std::min(c.window_end, d);
@@ -90,15 +94,22 @@ Comparison compare_runs(const solver::Simulation& a, const solver::Simulation& b
   using solver::EventKind;
   for (const EventKind kind : {EventKind::FlangeContact, EventKind::WheelLift, EventKind::Derailment,
                                EventKind::TouchDown, EventKind::BodyContact, EventKind::BodyContactPeak})
-    c.events.push_back({std::string(to_string(kind)), first_time(a.events(), kind), first_time(b.events(), kind)});
+    c.events.push_back({std::string(to_string(kind)), first_time(events_a, kind), first_time(events_b, kind)});
   return c;
 }
 
+WorstNrms worst_nrms_of(const Comparison& c, const std::string& suffix, bool after) {
+  WorstNrms w;
+  for (const auto& d : c.channels) {
+    const double nrms = after ? d.nrms_after : d.nrms;
+    if (!ends_with(d.channel, suffix) || nrms < 0.0) continue;  // negative: the reference is still
+    w.value = w.channels++ == 0 ? nrms : std::max(w.value, nrms);
+  }
+  return w;
+}
+
 double worst_nrms(const Comparison& c, const std::string& suffix, bool after) {
-  double worst = -1.0;
-  for (const auto& d : c.channels)
-    if (ends_with(d.channel, suffix)) worst = std::max(worst, after ? d.nrms_after : d.nrms);
-  return worst;
+  return worst_nrms_of(c, suffix, after).value;
 }
 
 std::string comparison_json(const Comparison& c) {
@@ -114,20 +125,25 @@ std::string comparison_json(const Comparison& c) {
   j["derailment_time_difference_s"] =
       c.derailment_a >= 0 && c.derailment_b >= 0 ? nlohmann::ordered_json(c.derailment_b - c.derailment_a)
                                                  : nlohmann::ordered_json();
-  auto worst = [&](bool after) {
-    nlohmann::ordered_json w = {{"lateral", worst_nrms(c, ".y", after)},
-                                {"vertical", worst_nrms(c, ".z", after)},
-                                {"roll", worst_nrms(c, ".roll", after)},
-                                {"yaw", worst_nrms(c, ".yaw", after)},
-                                {"wheel_lateral_force", worst_nrms(c, ".lateral-force", after)},
-                                {"wheel_vertical_force", worst_nrms(c, ".vertical-force", after)}};
-    // A flexible structure's monitors (−1 without).
-    w["structure_lateral"] = worst_nrms(c, ".uy", after);
-    w["structure_vertical"] = worst_nrms(c, ".uz", after);
+  // Per group the worst NRMS (null when no channel of it was compared: none
+  // recorded, or every reference still) and how many channels it covers.
+  const std::pair<const char*, const char*> groups[] = {
+      {"lateral", ".y"}, {"vertical", ".z"}, {"roll", ".roll"}, {"yaw", ".yaw"},
+      {"wheel_lateral_force", ".lateral-force"}, {"wheel_vertical_force", ".vertical-force"},
+      {"structure_lateral", ".uy"}, {"structure_vertical", ".uz"}};
+  auto worst = [&](bool after, bool counts) {
+    nlohmann::ordered_json w;
+    for (const auto& [name, suffix] : groups) {
+      const WorstNrms n = worst_nrms_of(c, suffix, after);
+      w[name] = counts ? nlohmann::ordered_json(n.channels)
+                       : (n.channels > 0 ? nlohmann::ordered_json(n.value) : nlohmann::ordered_json());
+    }
     return w;
   };
-  j["worst_nrms"] = worst(false);
-  j["worst_nrms_after_window"] = worst(true);
+  j["worst_nrms"] = worst(false, false);
+  j["worst_nrms_channels"] = worst(false, true);
+  j["worst_nrms_after_window"] = worst(true, false);
+  j["worst_nrms_after_window_channels"] = worst(true, true);
   nlohmann::ordered_json events = nlohmann::ordered_json::array();
   for (const auto& e : c.events)
     events.push_back({{"kind", e.kind},

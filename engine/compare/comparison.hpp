@@ -2,6 +2,7 @@
 // Two runs of one scene side by side (`quakerail compare`): per channel the
 // normalised RMS and peak differences before the first derailment, and the
 // first time of each kind of event in both.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -48,11 +49,24 @@ inline constexpr double kStillForce = 1.0;
 /// first and is non-negative.
 Comparison compare_runs(const solver::Simulation& a, const solver::Simulation& b, const std::string& name_a,
                         const std::string& name_b, double until = -1.0);
+/// The same on recorded histories and their events (compare_runs' arithmetic).
+Comparison compare_histories(const solver::TimeHistory& a, const std::vector<solver::Event>& events_a,
+                             const solver::TimeHistory& b, const std::vector<solver::Event>& events_b,
+                             const std::string& name_a, const std::string& name_b, double until = -1.0);
 
 std::string comparison_json(const Comparison& c);
 /// One row per channel: channel, unit, nrms, rms, peak, range.
 std::string comparison_csv(const Comparison& c);
-/// Worst NRMS among channels whose name ends with `suffix` (e.g. ".y", ".z"); −1 if none.
+/// The worst NRMS among channels whose name ends with a suffix, and how many
+/// channels it was taken over (those with an NRMS: the reference moved).
+struct WorstNrms {
+  double value = std::numeric_limits<double>::quiet_NaN();  ///< NaN when nothing was compared
+  int channels = 0;
+};
+WorstNrms worst_nrms_of(const Comparison& c, const std::string& suffix, bool after = false);
+/// Worst NRMS among channels whose name ends with `suffix` (e.g. ".y", ".z");
+/// NaN when no channel matches or every matching reference is still, so that
+/// a bound `worst < x` on a comparison of nothing fails.
 double worst_nrms(const Comparison& c, const std::string& suffix, bool after = false);
 
 }  // namespace quakerail::compare

@@ -11,11 +11,17 @@
 #include <sstream>
 #include <string>
 
+#include "compare/comparison.hpp"
 #include "scene/document.hpp"
 #include "solver/model.hpp"
 #include "simulation/simulation.hpp"
+#include "support/validation_record.hpp"
 
 namespace {
+
+using quakerail::testing::expect_case;
+using quakerail::testing::Reference;
+const char* kPinned = "regression: pinned from 552af66";
 
 const std::string kSource = QUAKERAIL_SOURCE_DIR;
 
@@ -40,6 +46,39 @@ int compare(const std::string& scene, const std::filesystem::path& dir, const st
 }
 nlohmann::json comparison(const std::filesystem::path& dir) {
   return nlohmann::json::parse(read_all(dir / "compare.json"));
+}
+
+/// A run directory's timeseries.csv as a history ("name [unit]" columns).
+quakerail::solver::TimeHistory read_history(const std::filesystem::path& file) {
+  std::istringstream in(read_all(file));
+  std::string line, cell;
+  std::getline(in, line);
+  std::vector<quakerail::solver::Channel> channels;
+  std::istringstream header(line);
+  while (std::getline(header, cell, ',')) {
+    const auto bracket = cell.find(" [");
+    channels.push_back({cell.substr(0, bracket),
+                        bracket == std::string::npos ? "" : cell.substr(bracket + 2, cell.size() - bracket - 3)});
+  }
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    std::istringstream row(line);
+    rows.emplace_back();
+    while (std::getline(row, cell, ',')) rows.back().push_back(std::stod(cell));
+  }
+  quakerail::solver::TimeHistory h(channels, rows.size());
+  for (const auto& r : rows) std::copy(r.begin(), r.end(), h.append_row());
+  return h;
+}
+
+/// The worst NRMS of the body displacements `suffix` (".y", ".z") over the
+/// compared channels, which must be `channels` in number (else a test would
+/// pass on a comparison of nothing).
+double worst(const quakerail::compare::Comparison& c, const std::string& suffix, int channels) {
+  const quakerail::compare::WorstNrms w = quakerail::compare::worst_nrms_of(c, suffix);
+  EXPECT_EQ(w.channels, channels) << suffix;
+  return w.value;
 }
 
 TEST(BulletEngineRegression, TwoRunsGiveIdenticalResults) {
@@ -89,14 +128,15 @@ TEST(BulletEngineRegression, CompareWritesBothRunsAndTheComparison) {
   std::filesystem::remove_all(dir);
 }
 
-// The bounds on the paper's excitation (docs/validation.md G): the
-// body displacements within 2 % NRMS and the derailment times within 0.05 s.
-// The NRMS window ends at 1.2 s, before the second cycle's flange climb: the
+// The bounds on the paper's excitation (docs/validation.md G): the body
+// displacements within 2 % NRMS and the derailment times within 0.05 s. The
+// NRMS window ends at 1.2 s, before the second cycle's flange climb: the
 // wheels fly from 0.45 s (a wheel lifts 65 mm), and from 1.2 s the two
 // integrations of the flying wheelsets part (3.0 % on wheelset 4's y by
 // 1.5 s, 6.1 % by the derailment at 1.75 s; Bullet against itself at half the
-// step 1.3 % by 1.5 s), a known gap of this car (docs/validation.md G).
-// Measured up to 1.2 s: lateral 0.09 %, vertical 0.17 %.
+// step 1.3 % by 1.5 s), a known gap of this car (docs/validation.md G). The
+// windows to 1.5 s and to the derailment are taken from the same two runs
+// (their timeseries.csv) and pinned (table G, 1 % of the value).
 TEST(BulletEngineRegression, PaperExcitationAgreesWithTheModalSolverUntilDerailment) {
   const auto dir = std::filesystem::temp_directory_path() / "quakerail-compare-paper";
   ASSERT_EQ(compare("paper-excitation-stiff.xml", dir, " --set solver.duration=1.8s --until 1.2s"), 0);
@@ -105,14 +145,67 @@ TEST(BulletEngineRegression, PaperExcitationAgreesWithTheModalSolverUntilDerailm
   ASSERT_TRUE(cmp["first_derailment_s"]["bullet"].is_number());
   EXPECT_DOUBLE_EQ(cmp["window_end_s"].get<double>(), 1.2);
   EXPECT_LT(std::abs(cmp["derailment_time_difference_s"].get<double>()), 0.05);
+  // Every body's lateral and vertical displacement compared: car body, 2 bogies, 4 wheelsets.
+  EXPECT_EQ(cmp["worst_nrms_channels"]["lateral"], 7);
+  EXPECT_EQ(cmp["worst_nrms_channels"]["vertical"], 7);
   EXPECT_LT(cmp["worst_nrms"]["lateral"].get<double>(), 0.02);
   EXPECT_LT(cmp["worst_nrms"]["vertical"].get<double>(), 0.02);
-  EXPECT_GT(cmp["worst_nrms"]["lateral"].get<double>(), 0.0);
-  EXPECT_GT(cmp["worst_nrms"]["vertical"].get<double>(), 0.0);
-  std::printf("paper excitation: derailment %.4f s (modal) / %.4f s (bullet), worst NRMS to 1.2 s lateral %.4f, "
-              "vertical %.4f\n",
-              cmp["first_derailment_s"]["newmark"].get<double>(), cmp["first_derailment_s"]["bullet"].get<double>(),
-              cmp["worst_nrms"]["lateral"].get<double>(), cmp["worst_nrms"]["vertical"].get<double>());
+  const double newmark = cmp["first_derailment_s"]["newmark"], bullet = cmp["first_derailment_s"]["bullet"];
+  const std::string scene = "G paper-excitation-stiff";
+  expect_case({"G", scene + ", first derailment, newmark", 1.7471, newmark, "s", 1e-3, false, Reference::Regression,
+               kPinned, 5});
+  expect_case({"G", scene + ", first derailment, bullet", 1.7652, bullet, "s", 1e-3, false, Reference::Regression,
+               kPinned, 5});
+  const quakerail::solver::TimeHistory a = read_history(dir / "newmark" / "timeseries.csv");
+  const quakerail::solver::TimeHistory b = read_history(dir / "bullet" / "timeseries.csv");
+  struct Window {
+    double until;
+    const char* name;
+    double lateral, vertical;  // pinned worst NRMS, %
+  };
+  for (const Window& w : {Window{1.2, "to 1.2 s", 0.09305, 0.1748}, Window{1.5, "to 1.5 s", 2.984, 3.127},
+                          Window{std::min(newmark, bullet), "to the first derailment", 6.078, 5.068}}) {
+    const auto c = quakerail::compare::compare_histories(a, {}, b, {}, "newmark", "bullet", w.until);
+    const double lateral = worst(c, ".y", 7), vertical = worst(c, ".z", 7);
+    expect_case({"G", scene + ", " + w.name + ": worst lateral NRMS", w.lateral, 100 * lateral, "%", 0.01, true,
+                 Reference::Regression, kPinned, 4});
+    expect_case({"G", scene + ", " + w.name + ": worst vertical NRMS", w.vertical, 100 * vertical, "%", 0.01, true,
+                 Reference::Regression, kPinned, 4});
+    if (w.until == 1.2) {  // the CSV's digits give compare.json's numbers
+      EXPECT_NEAR(lateral, cmp["worst_nrms"]["lateral"].get<double>(), 1e-6 * lateral);
+      EXPECT_NEAR(vertical, cmp["worst_nrms"]["vertical"].get<double>(), 1e-6 * vertical);
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// Example 2 (the right wall leaning in, struck before the derailment): the
+// bodies until the first derailment and the derailment times (table G).
+TEST(BulletEngineRegression, PaperExample2UntilDerailment) {
+  const auto dir = std::filesystem::temp_directory_path() / "quakerail-compare-example-2";
+  ASSERT_EQ(compare("paper-example-2.xml", dir, " --set solver.duration=1.8s"), 0);
+  const auto cmp = comparison(dir);
+  ASSERT_TRUE(cmp["first_derailment_s"]["newmark"].is_number());
+  ASSERT_TRUE(cmp["first_derailment_s"]["bullet"].is_number());
+  EXPECT_LT(std::abs(cmp["derailment_time_difference_s"].get<double>()), 0.05);
+  EXPECT_EQ(cmp["worst_nrms_channels"]["lateral"], 7);
+  EXPECT_EQ(cmp["worst_nrms_channels"]["vertical"], 7);
+  const std::string scene = "G paper-example-2";
+  expect_case({"G", scene + ", first derailment, newmark", 1.6991, cmp["first_derailment_s"]["newmark"].get<double>(),
+               "s", 1e-3, false, Reference::Regression, kPinned, 5});
+  expect_case({"G", scene + ", first derailment, bullet", 1.7019, cmp["first_derailment_s"]["bullet"].get<double>(),
+               "s", 1e-3, false, Reference::Regression, kPinned, 5});
+  expect_case({"G", scene + ", to the first derailment: worst lateral NRMS", 5.414,
+               100 * cmp["worst_nrms"]["lateral"].get<double>(), "%", 0.01, true, Reference::Regression, kPinned, 4});
+  expect_case({"G", scene + ", to the first derailment: worst vertical NRMS", 5.221,
+               100 * cmp["worst_nrms"]["vertical"].get<double>(), "%", 0.01, true, Reference::Regression, kPinned, 4});
+  for (const auto& e : cmp["first_events"])
+    if (e["kind"] == "body-contact") {
+      expect_case({"G", scene + ", first wall contact, newmark", 1.5450, e["newmark"].get<double>(), "s", 1e-3, false,
+                   Reference::Regression, kPinned, 5});
+      expect_case({"G", scene + ", first wall contact, bullet", 1.5460, e["bullet"].get<double>(), "s", 1e-3, false,
+                   Reference::Regression, kPinned, 5});
+    }
   std::filesystem::remove_all(dir);
 }
 
@@ -126,11 +219,17 @@ TEST(BulletEngineRegression, LowAmplitudeAgreesWithTheModalSolver) {
   const auto cmp = comparison(dir);
   EXPECT_TRUE(cmp["first_derailment_s"]["newmark"].is_null());
   EXPECT_TRUE(cmp["first_derailment_s"]["bullet"].is_null());
+  EXPECT_EQ(cmp["worst_nrms_channels"]["lateral"], 7);
+  EXPECT_EQ(cmp["worst_nrms_channels"]["vertical"], 7);
   const double lateral = cmp["worst_nrms"]["lateral"].get<double>(), vertical = cmp["worst_nrms"]["vertical"].get<double>();
-  EXPECT_GE(lateral, 0.0);
   EXPECT_LT(lateral, 0.02);
-  EXPECT_GE(vertical, 0.0);
   EXPECT_LT(vertical, 0.02);
+  // Pinned (table G); the lateral one is 2e-7 of a 5.5 mm range, so a few
+  // per cent of it are rounding: 5 % there, 1 % on the vertical.
+  expect_case({"G", "G low-amplitude, 8 s: worst lateral NRMS", 1.827e-5, 100 * lateral, "%", 0.05, true,
+               Reference::Regression, kPinned, 3});
+  expect_case({"G", "G low-amplitude, 8 s: worst vertical NRMS", 0.0071, 100 * vertical, "%", 0.01, true,
+               Reference::Regression, kPinned, 3});
   int kinds = 0;
   for (const auto& e : cmp["first_events"])
     if (e["kind"] == "flange-contact") {
@@ -206,10 +305,15 @@ TEST(BulletEngineRegression, CompareOnAFlexibleStructure) {
   const double structure = cmp["worst_nrms"]["structure_vertical"].get<double>();
   const double wheels = cmp["worst_nrms"]["wheel_vertical_force"].get<double>();
   std::printf("bridge-resonance, 1.6 s: NRMS midspan uz %.2e, worst wheel vertical force %.4f\n", structure, wheels);
-  EXPECT_GE(structure, 0.0);
+  EXPECT_EQ(cmp["worst_nrms_channels"]["structure_vertical"], 1);      // the midspan monitor
+  EXPECT_EQ(cmp["worst_nrms_channels"]["wheel_vertical_force"], 32);  // four cars' wheels
+  EXPECT_EQ(cmp["worst_nrms_channels"]["lateral"], 0);  // no lateral excitation: nothing moves sideways
   EXPECT_LT(structure, 0.005);
-  EXPECT_GE(wheels, 0.0);
   EXPECT_LT(wheels, 0.03);
+  expect_case({"G-flexible", "G bridge-resonance, 1.6 s: deck monitor vertical NRMS", 3.049e-4, 100 * structure, "%", 0.01,
+               true, Reference::Regression, kPinned, 3});
+  expect_case({"G-flexible", "G bridge-resonance, 1.6 s: worst wheel vertical force NRMS", 1.419, 100 * wheels, "%", 0.01,
+               true, Reference::Regression, kPinned, 3});
   std::filesystem::remove_all(dir);
 }
 

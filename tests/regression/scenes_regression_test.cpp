@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "support/validation_record.hpp"
+
 namespace fs = std::filesystem;
 using nlohmann::json;
 
@@ -182,11 +184,21 @@ TEST(ScenesRegression, UndisturbedRunningHasNoEventsAndStaticLoads) {
 
 namespace {
 
+/// The first derailment a run is pinned to (docs/validation.md F).
+struct FirstDerailment {
+  double time;        ///< s
+  int wheelset;       ///< of car 1
+  std::string wheel;  ///< the wheel summary.json reports (the one that climbed, field side)
+  std::string side;
+};
+
 /// The checks of a derailing run: flange contact, wheel lift and a derailment
 /// event with its side in events.csv and summary.json, and the derailing
 /// wheel's d_y crossing the limit u_F = +7 cm (field side) or u_G = −7 cm
-/// (gauge side) in timeseries.csv at the time of the event.
-void expect_derailment(const CliRun& run, const std::string& label) {
+/// (gauge side) in timeseries.csv at the time of the event; the first
+/// derailment's time (table F, to 1 ms), wheelset, wheel and side as pinned,
+/// and the wheelset's other wheel past the other limit in the same step.
+void expect_derailment(const CliRun& run, const std::string& label, const FirstDerailment& pinned) {
   ASSERT_EQ(run.exit_code, 0) << run.log;
   EXPECT_EQ(run.summary["status"], "completed");
   EXPECT_TRUE(run.has_event("flange-contact"));
@@ -202,6 +214,13 @@ void expect_derailment(const CliRun& run, const std::string& label) {
   EXPECT_TRUE(side == "field" || side == "gauge") << side;
   EXPECT_TRUE(wheel == "left" || wheel == "right") << wheel;
   const double derailment_time = first["time_s"];
+  EXPECT_EQ(first["car"], 1);
+  EXPECT_EQ(first["wheelset"], pinned.wheelset);
+  EXPECT_EQ(wheel, pinned.wheel);
+  EXPECT_EQ(side, pinned.side);
+  quakerail::testing::expect_case({"F", "F " + label + ": first derailment", pinned.time, derailment_time, "s", 1e-3,
+                                   false, quakerail::testing::Reference::Regression,
+                                   "regression: pinned from 552af66", 5});
   std::printf("%s: first derailment t = %.4f s, car %d wheelset %d %s wheel, %s side; real-time factor %.1f\n",
               label.c_str(), derailment_time, first["car"].get<int>(), first["wheelset"].get<int>(), wheel.c_str(),
               side.c_str(), run.summary["run"]["real_time_factor"].get<double>());
@@ -211,9 +230,17 @@ void expect_derailment(const CliRun& run, const std::string& label) {
   ASSERT_GE(kind, 0);
   ASSERT_GE(side_column, 0);
   double first_flange = 1e9, first_lift = 1e9;
-  bool found = false;
+  bool found = false, other_found = false;
+  const int wheelset_column = run.events.column("wheelset"), wheel_column = run.events.column("wheel");
+  ASSERT_GE(wheelset_column, 0);
+  ASSERT_GE(wheel_column, 0);
+  const std::string other_wheel = wheel == "left" ? "right" : "left", other_side = side == "field" ? "gauge" : "field";
   for (size_t r = 0; r < run.events.rows.size(); ++r) {
     const double t = run.events.number(r, time);
+    if (run.events.rows[r][kind] == "derailment" && std::abs(t - derailment_time) < 1e-6 &&
+        run.events.rows[r][wheelset_column] == std::to_string(pinned.wheelset) &&
+        run.events.rows[r][wheel_column] == other_wheel && run.events.rows[r][side_column] == other_side)
+      other_found = true;
     if (run.events.rows[r][kind] == "flange-contact") first_flange = std::min(first_flange, t);
     if (run.events.rows[r][kind] == "wheel-lift") first_lift = std::min(first_lift, t);
     if (run.events.rows[r][kind] == "derailment") {
@@ -222,6 +249,8 @@ void expect_derailment(const CliRun& run, const std::string& label) {
     }
   }
   EXPECT_TRUE(found) << "the first derailment of summary.json is not in events.csv";
+  EXPECT_TRUE(other_found) << "wheelset " << pinned.wheelset << "'s " << other_wheel << " wheel is not past the "
+                           << other_side << " limit in the same step";
   EXPECT_LT(first_flange, derailment_time);
   EXPECT_LT(first_lift, derailment_time);
 
@@ -250,22 +279,25 @@ void expect_derailment(const CliRun& run, const std::string& label) {
 
 // scenes/paper-excitation-stiff.xml as it stands: the paper's excitation
 // (1 Hz, 3.8 m/s^2, 5 waves, lateral) at 300 km/h, for the 5 s of shaking
-// (the derailment comes in the second wave, t ≈ 1.5–1.8 s). The issue asks for
-// flange contact, wheel lift and a derailment with its side, and d_y crossing
-// ±7 cm. With the current model the threshold of derailment for this sine
-// lies between 3.70 and 3.75 m/s^2, so 3.8 m/s^2 is only just above it.
+// (the derailment comes in the second wave, at 1.765 s). Flange contact, wheel
+// lift and a derailment with its side, and d_y crossing ±7 cm. 3.8 m/s^2 lies
+// at this car's threshold at 1 Hz (docs/validation.md F: 3.80 derails, 3.75
+// and 3.8125 do not), so the pinned time is as sensitive as it can be.
 TEST(ScenesRegression, PaperExcitationDerailsWithSideAndLimitCrossing) {
   const CliRun run =
       run_scene("paper-excitation-stiff.xml", "paper", {"solver.duration=5 s", "output.rate=1000 Hz"});
   EXPECT_NEAR(run.summary["run"]["simulated_time_s"].get<double>(), 5.0, 1e-6);
-  expect_derailment(run, "paper excitation, 3.8 m/s^2");
+  // The front wheelset: its left wheel climbs to the field side, its right one
+  // passes the gauge side in the same step.
+  expect_derailment(run, "paper excitation (no walls), bullet", {1.7652, 1, "left", "field"});
 }
 
 // The same scene well above the threshold (5 m/s^2 by --set), so that the
 // derailment pipeline stays checked even if a model change moves the
-// threshold of the default car past 3.8 m/s^2. 3 s: derailment at t ≈ 1.6 s.
+// threshold of the default car past 3.8 m/s^2. 3 s: derailment at 1.509 s,
+// the rear wheelset, its right wheel to the field side (the left one gauge side).
 TEST(ScenesRegression, PaperExcitationAtFiveMetresPerSecondSquaredDerails) {
   const CliRun run = run_scene("paper-excitation-stiff.xml", "paper5",
                                {"excitation.lateral.sine.amplitude=5 m/s^2", "solver.duration=3 s", "output.rate=1000 Hz"});
-  expect_derailment(run, "paper excitation, 5 m/s^2");
+  expect_derailment(run, "paper excitation at 5 m/s², bullet", {1.5085, 4, "right", "field"});
 }

@@ -13,6 +13,7 @@
 #include "solver/model.hpp"
 #include "simulation/simulation.hpp"
 #include "structure/flexible_structure.hpp"
+#include "support/validation_record.hpp"
 
 namespace {
 
@@ -178,6 +179,8 @@ TEST(StructureCoupling, NonlinearSpringYieldsOnItsEnvelopeAndDissipates) {
 // 2 s): the rails move with the deck (millimetres laterally), the run completes,
 // and the car derails as on the stiff structure (at 1.54 s there).
 TEST(StructureCoupling, PaperExcitationOnTheViaductDerails) {
+  // Cut to 2 s: the car derails at 1.457 s (Bullet, the scene's engine;
+  // docs/validation.md F): the rear wheelset, its right wheel to the field side.
   const auto scene = quakerail::scene::read_scene(kSource + "/scenes/paper-excitation-viaduct.xml",
                                                   {{"solver.duration", "2 s"}});
   const auto model = quakerail::solver::compile(scene);
@@ -187,14 +190,20 @@ TEST(StructureCoupling, PaperExcitationOnTheViaductDerails) {
   quakerail::solver::Simulation simulation(model);
   const auto result = simulation.run();
   ASSERT_EQ(result.status, quakerail::solver::RunStatus::Completed) << result.message;
-  double first = -1.0;
-  for (const auto& e : simulation.events())
-    if (e.kind == quakerail::solver::EventKind::Derailment && first < 0) first = e.time;
+  const quakerail::solver::Event* first = quakerail::output::first_derailment(simulation.events());
+  ASSERT_NE(first, nullptr);
   const double rail_y = peak_abs(simulation, "car1.wheelset1.left.rail-y");
   const double deck_y = peak_abs(simulation, "structure.deck-block1.uy");
-  std::printf("[coupling] viaduct: first derailment %.4f s, peak rail-y %.2f mm, deck block 1 uy %.2f mm\n", first,
-              1e3 * rail_y, 1e3 * deck_y);
-  EXPECT_GT(first, 0.0);
+  std::printf("[coupling] viaduct: first derailment %.4f s (wheelset %d, %s wheel, %s side), peak rail-y %.2f mm, "
+              "deck block 1 uy %.2f mm\n",
+              first->time, first->wheelset, first->wheel.c_str(), first->side.c_str(), 1e3 * rail_y, 1e3 * deck_y);
+  EXPECT_EQ(first->car, 1);
+  EXPECT_EQ(first->wheelset, 4);
+  EXPECT_EQ(first->wheel, "right");
+  EXPECT_EQ(first->side, "field");
+  quakerail::testing::expect_case({"F-viaduct", "F paper excitation on the 300 m viaduct, bullet: first derailment",
+                                   1.4570, first->time, "s", 1e-3, false, quakerail::testing::Reference::Regression,
+                                   "regression: pinned from 552af66", 5});
   EXPECT_GT(rail_y, 1e-3);
   EXPECT_GT(deck_y, 1e-3);
 }
