@@ -17,9 +17,12 @@
 #include "scene/document.hpp"
 #include "solver/model.hpp"
 #include "simulation/simulation.hpp"
+#include "support/validation_record.hpp"
 
 namespace qs = quakerail::solver;
 namespace fs = std::filesystem;
+using quakerail::testing::expect_case;
+using quakerail::testing::Reference;
 
 namespace {
 
@@ -126,9 +129,21 @@ TEST(BulletCollisions, CarBodyStopsAtAWallAndPassesThroughWithout) {
   // Without collisions the body swings far beyond the wall (6 cm away).
   EXPECT_LT(off.min_lateral, -0.06 - 0.05);
   EXPECT_EQ(off.collision_events, 0);
-  // With them it stops there: penetration bounded by 5 cm.
-  EXPECT_GT(on.min_lateral, -0.06 - 0.05);
-  EXPECT_LT(on.max_penetration, 0.05);
+  // With them it stops at the wall (its CG at −0.06 m when the body side
+  // touches) and does not enter it: the hull's 5 mm margin keeps the deepest
+  // contact point within a fraction of a millimetre of the surface.
+  EXPECT_GT(on.min_lateral, -0.06 - 0.005);
+  expect_case({"G-meshes", "G mesh collision: wall not penetrated (deepest hull point below its surface)", 0.0,
+               1e3 * on.max_penetration, "mm", 0.5, false, Reference::ClosedForm,
+               "a rigid wall: no penetration beyond the solver's slop", 2});
+  // Pinned (table G-meshes): positions to 0.5 mm, times to 1 ms.
+  const char* pinned = "regression: pinned from 552af66";
+  expect_case({"G-meshes", "G mesh collision, car body pushed at a wall: CG stops at", -0.0541, on.min_lateral, "m",
+               5e-4, false, Reference::Regression, pinned, 3});
+  expect_case({"G-meshes", "G mesh collision, 〃 first collision", 0.0389, on.first_collision, "s", 1e-3, false,
+               Reference::Regression, pinned, 3});
+  expect_case({"G-meshes", "G mesh collision, 〃 without collisions: CG swings to", -0.1268, off.min_lateral, "m",
+               5e-4, false, Reference::Regression, pinned, 4});
   EXPECT_GT(on.max_force, 1e3);
   EXPECT_EQ(on.max_force, on.peak_event);  // the channel keeps the largest force between samples
   EXPECT_GE(on.collision_events, 1);
@@ -145,8 +160,10 @@ TEST(BulletCollisions, RepeatingWallSegmentsFollowTheCar) {
   const WallRun segments = push_at_wall("meshes", 10.0);
   std::printf("car body CG lateral minimum: one wall %.4f m, 10 m segments %.4f m (%d collisions)\n",
               whole.min_lateral, segments.min_lateral, segments.collision_events);
-  EXPECT_GT(segments.min_lateral, -0.06 - 0.05);
+  EXPECT_GT(segments.min_lateral, -0.06 - 0.005);
   EXPECT_NEAR(segments.min_lateral, whole.min_lateral, 0.005);
+  expect_case({"G-meshes", "G mesh collision, the wall as 10 m repeating segments: CG stops at", -0.0549,
+               segments.min_lateral, "m", 5e-4, false, Reference::Regression, "regression: pinned from 552af66", 3});
   EXPECT_GE(segments.collision_events, 1);
   EXPECT_GT(segments.first_collision, 0.035);
 }

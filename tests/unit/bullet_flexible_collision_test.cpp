@@ -25,6 +25,7 @@
 #include "simulation/simulation.hpp"
 #include "structure/flexible_structure.hpp"
 #include "structure/modal_integration.hpp"
+#include "support/validation_record.hpp"
 
 namespace qs = quakerail::solver;
 namespace bc = quakerail::bodycontact;
@@ -145,6 +146,18 @@ TEST(BulletFlexibleCollisions, CarBodyStopsAtAFlexibleWallThatYields) {
   // the ground pulse moves it (relative to the ground) without them.
   EXPECT_GT(yielded_at, on.first_collision);
   EXPECT_GT(yielded, off.wall_outwards);
+  // Pinned (table G-meshes): positions to 0.5 mm, times to 1 ms.
+  using quakerail::testing::expect_case;
+  using quakerail::testing::Reference;
+  const char* pinned = "regression: pinned from 552af66";
+  expect_case({"G-meshes", "G mesh collision, flexible wall: CG stops at", -0.0797, on.min_lateral, "m", 5e-4, false,
+               Reference::Regression, pinned, 3});
+  expect_case({"G-meshes", "G mesh collision, flexible wall: first blow", 0.0416, on.first_collision, "s", 1e-3,
+               false, Reference::Regression, pinned, 3});
+  expect_case({"G-meshes", "G mesh collision, flexible wall: without collisions, CG swings to", -0.1386,
+               off.min_lateral, "m", 5e-4, false, Reference::Regression, pinned, 4});
+  expect_case({"G-meshes", "G mesh collision, flexible wall: its yield under the blows", 0.0160, yielded, "m", 5e-4,
+               false, Reference::Regression, pinned, 3});
 }
 
 // Two engines in lockstep, one with collisions, from the same state: until the
