@@ -186,7 +186,7 @@ TEST(StructureCoupling, NonlinearSpringYieldsOnItsEnvelopeAndDissipates) {
 
 // The paper's excitation on the flexible 300 m viaduct (scene as shipped, cut to
 // 2 s): the rails move with the deck (millimetres laterally), the run completes,
-// and the car derails as on the stiff structure (at 1.54 s there).
+// and the car derails, earlier than on the stiff structure (1.765 s there, Bullet).
 TEST(StructureCoupling, PaperExcitationOnTheViaductDerails) {
   // Cut to 2 s: the car derails at 1.457 s (Bullet, the scene's engine;
   // docs/validation.md F): the rear wheelset, its right wheel to the field side.
