@@ -1,12 +1,17 @@
 // Inputs the fuzzers (tests/fuzz, tools/fuzz.sh) found to crash or hang a
 // reader, kept in tests/data/fuzz/<reader>/: each must now give a clear
 // InputError (or read), quickly. New findings dropped there are picked up.
+// tests/data/fuzz/scene/ also holds hand-damaged scenes (truncated, wrong
+// unit, unknown attribute, out-of-range numbers, a missing include), so that
+// the scene reader's corpus is never empty.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <typeinfo>
 
 #include "common/error.hpp"
 #include "contact/profile.hpp"
@@ -94,34 +99,107 @@ TEST(FuzzRegression, ProfileTypeIsCheckedAsANumber) {
   }
 }
 
-TEST(FuzzRegression, EveryMeshFindingReadsOrFailsCleanly) {
-  for (const fs::path& p : findings("mesh")) {
-    SCOPED_TRACE(p.string());
-    const std::string message = error_of([&] { quakerail::geometry::load_mesh(p.string()); });
-    if (!message.empty()) {
+/// The input was read, or refused with an InputError naming the file (and,
+/// where `with_line`, a line: "file:line: error: …"); any other exception is a failure.
+template <class Read>
+void expect_read_or_clean_error(const fs::path& p, bool with_line, Read read) {
+  try {
+    read();
+  } catch (const quakerail::InputError& e) {
+    const std::string message = e.what();
+    const std::string prefix = p.string() + ":";
+    EXPECT_EQ(message.rfind(prefix, 0), 0u) << message;
+    if (with_line && fs::file_size(p) > 0) {  // an empty file has no line to name
+      EXPECT_GT(e.where().line, 0) << message;
+      EXPECT_EQ(message.rfind(prefix + std::to_string(e.where().line) + ": error: ", 0), 0u) << message;
+    } else {
       EXPECT_NE(message.find(": error: "), std::string::npos) << message;
     }
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "not an InputError: " << typeid(e).name() << ": " << e.what();
+  } catch (...) {
+    ADD_FAILURE() << "an exception that is not a std::exception";
+  }
+}
+
+std::string text_of(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void read_scene_finding(const fs::path& p) {
+  quakerail::scene::read_scene_text(text_of(p), p.string(), {}, QUAKERAIL_SOURCE_DIR "/scenes");
+}
+
+TEST(FuzzRegression, EveryMeshFindingReadsOrFailsCleanly) {
+  const auto inputs = findings("mesh");
+  EXPECT_GE(inputs.size(), 2u) << "the mesh findings are missing";
+  for (const fs::path& p : inputs) {
+    SCOPED_TRACE(p.string());
+    expect_read_or_clean_error(p, false, [&] { quakerail::geometry::load_mesh(p.string()); });
   }
 }
 
 TEST(FuzzRegression, EveryReaderFindingReadsOrFailsCleanly) {
-  for (const fs::path& p : findings("scene")) {
+  const auto scenes = findings("scene"), profiles = findings("profile"), records = findings("record");
+  EXPECT_GE(scenes.size(), 1u) << "no scene findings";
+  EXPECT_GE(profiles.size(), 1u) << "no profile findings";
+  EXPECT_GE(records.size(), 1u) << "no record findings";
+  for (const fs::path& p : scenes) {
     SCOPED_TRACE(p.string());
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream text;
-    text << in.rdbuf();
-    error_of([&] { quakerail::scene::read_scene_text(text.str(), p.string(), {}, QUAKERAIL_SOURCE_DIR "/scenes"); });
+    expect_read_or_clean_error(p, true, [&] { read_scene_finding(p); });
   }
-  for (const fs::path& p : findings("profile")) {
+  for (const fs::path& p : profiles) {
     SCOPED_TRACE(p.string());
-    error_of([&] { quakerail::contact::read_simpack_profile(p.string()); });
+    expect_read_or_clean_error(p, false, [&] { quakerail::contact::read_simpack_profile(p.string()); });
   }
-  for (const fs::path& p : findings("record")) {
+  for (const fs::path& p : records) {
     SCOPED_TRACE(p.string());
     quakerail::excitation::RecordOptions options;
     options.unit_to_si = 1.0;
     options.step = 0.01;
-    error_of([&] { quakerail::excitation::read_record(p.string(), options); });
+    expect_read_or_clean_error(p, false, [&] { quakerail::excitation::read_record(p.string(), options); });
+  }
+}
+
+TEST(FuzzRegression, MalformedScenesAreRefusedAtTheirLine) {
+  // Hand-made damage to the fuzzer's seed scene (tests/fuzz/seeds/scene): none
+  // of these may be read, each must name the line of the damage.
+  const struct {
+    const char* file;
+    int line;
+    const char* says;
+  } cases[] = {
+      {"truncated-in-an-element.xml", 8, "broken XML"},
+      {"speed-in-kilograms.xml", 4, "speed"},
+      {"unknown-attribute.xml", 5, "colour"},
+      {"speed-beyond-double.xml", 4, "1e999"},
+      {"car-count-beyond-long.xml", 4, "99999999999999999999"},
+      {"duration-unit-repeated.xml", 11, "unit 's s'"},
+      {"include-missing-file.xml", 3, "no-such-vehicle.xml"},
+      {"nul-byte-in-attribute.xml", 2, "broken XML"},
+      {"empty.xml", 0, "EMPTY_DOCUMENT"},  // no line to name
+  };
+  for (const auto& c : cases) {
+    const fs::path p = kFindings / "scene" / c.file;
+    SCOPED_TRACE(p.string());
+    ASSERT_TRUE(fs::exists(p));
+    std::string message;
+    int line = -1;
+    try {
+      read_scene_finding(p);
+    } catch (const quakerail::InputError& e) {
+      message = e.what();
+      line = e.where().line;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "not an InputError: " << e.what();
+      continue;
+    }
+    ASSERT_FALSE(message.empty()) << "a malformed scene was read";
+    EXPECT_EQ(line, c.line) << message;
+    EXPECT_NE(message.find(c.says), std::string::npos) << message;
   }
 }
 
