@@ -3,12 +3,15 @@
 // up to its last good state, and its summary says "failed".
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "common/constants.hpp"
 #include "output/run_directory.hpp"
 #include "scene/document.hpp"
 #include "solver/model.hpp"
@@ -130,12 +133,36 @@ TEST(FailureRegression, RunawayEnergyNamesTimePlaceCauseAndKeepsTheLastGoodState
 }
 
 TEST(FailureRegression, OrdinaryRunsStayFarBelowTheEnergyBound) {
-  // The paper's excitation with derailment and landing: no runaway reported.
+  // The paper's excitation with derailment and landing: no runaway reported,
+  // and at every step the relative motion's kinetic energy ½·ẋᵀMẋ stays below
+  // a thousandth of the bound the runaway check applies (docs/robustness.md:
+  // about 1.75·10⁸ J for one car at 300 km/h, against at most 8·10⁴ J in the
+  // first 2 s of the paper's example 2; measured here 6.4·10⁴ J).
   const auto model = paper_excitation(2.0);
+  // The bound's reserve, ½·M·V² + M·g·h with h the highest CG (docs/robustness.md).
+  double mass = 0.0, height = 0.0;
+  for (const auto& b : model.train.bodies) {
+    mass += b.mass;
+    height = std::max(height, b.cg_height);
+  }
+  const double speed = model.train.speed;
+  const double reserve = 0.5 * mass * speed * speed + mass * quakerail::kStandardGravity * height;
+  EXPECT_NEAR(reserve, 1.75e8, 0.01e8);
   quakerail::solver::Simulation sim(model);
+  const int n = model.train.dof_count;
+  double peak_energy = 0.0, peak_ratio = 0.0;
+  sim.stop_when([&](const quakerail::solver::Simulation& s) {
+    const double energy = 0.5 * model.train.mass.dot(s.state().velocity.head(n).cwiseAbs2());
+    peak_energy = std::max(peak_energy, energy);
+    peak_ratio = std::max(peak_ratio, energy / (s.state().energy_input + reserve));
+    return false;
+  });
   const auto r = sim.run();
   EXPECT_EQ(r.status, quakerail::solver::RunStatus::Completed) << r.message;
   EXPECT_GT(sim.state().energy_input, 0.0);
+  std::printf("largest kinetic energy %.4g J, %.3g of the runaway bound\n", peak_energy, peak_ratio);
+  EXPECT_GT(peak_energy, 1e3);  // the run does shake the car
+  EXPECT_LT(peak_ratio, 1e-3);
 }
 
 }  // namespace

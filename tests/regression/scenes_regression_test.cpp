@@ -123,8 +123,8 @@ double static_wheel_load() { return (37.2e3 + 2 * 2.70e3 + 4 * 1.935e3) * kStand
 }  // namespace
 
 // scenes/low-amplitude.xml: the paper's 1 Hz, 5-wave lateral sine at 0.5 m/s^2
-// and 300 km/h: the car must stay on the rails (issue: "Low-amplitude shaking:
-// no derailment"). The whole scene (8 s: 5 s of shaking and 3 s after).
+// and 300 km/h: the car must stay on the rails. The whole scene (8 s: 5 s of
+// shaking and 3 s after).
 TEST(ScenesRegression, LowAmplitudeShakingDoesNotDerail) {
   const CliRun run = run_scene("low-amplitude.xml", "low", {"output.rate=100 Hz"});
   ASSERT_EQ(run.exit_code, 0) << run.log;
@@ -135,7 +135,9 @@ TEST(ScenesRegression, LowAmplitudeShakingDoesNotDerail) {
   EXPECT_TRUE(run.summary["first_derailment"].is_null());
   EXPECT_EQ(run.count_summary_events("derailment"), 0);
   EXPECT_FALSE(run.has_event("derailment"));
-  // No wheel comes near the derailment limit.
+  // No wheel comes near the derailment limit (u_F = 70 mm): every |d_y| stays
+  // below a tenth of it (measured: 3.6 mm).
+  constexpr double kFieldLimit = 0.07;  // m, the scene's default field-limit
   double peak = 0.0;
   for (const char* w : kWheels) {
     const int c = run.timeseries.column(std::string(w) + ".d_y");
@@ -144,7 +146,7 @@ TEST(ScenesRegression, LowAmplitudeShakingDoesNotDerail) {
   }
   std::printf("low-amplitude: peak |d_y| = %.2f mm, %zu events, real-time factor %.1f\n", 1e3 * peak,
               run.events.rows.size(), run.summary["run"]["real_time_factor"].get<double>());
-  EXPECT_LT(peak, 0.07);
+  EXPECT_LT(peak, 0.1 * kFieldLimit);
 }
 
 // scenes/undisturbed.xml, 10 s: no event at all, every wheel at its static
