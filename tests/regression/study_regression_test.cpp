@@ -1,5 +1,6 @@
 // `quakerail study` end to end: the same table on 1 thread, 2 threads and 2
-// MPI ranks (all columns but wall_time_s); a study killed half-way resumes
+// MPI ranks (all columns but wall_time_s; only the MPI comparisons are
+// skipped without mpirun); a study killed half-way resumes
 // from its table without redoing finished runs and ends with the same table; a
 // failing run is recorded and the study completes; bad input stops before any
 // run with file:line and exit code 2.
@@ -82,8 +83,8 @@ std::string mpirun(int ranks) {
 
 }  // namespace
 
-TEST(StudyRegression, SweepTableIsTheSameOnThreadsAndMpiRanks) {
-  const fs::path one = fresh("sweep-1"), two = fresh("sweep-2"), mpi = fresh("sweep-mpi");
+TEST(StudyRegression, SweepTableIsTheSameOnOneAndTwoThreads) {
+  const fs::path one = fresh("sweep-1"), two = fresh("sweep-2");
   const CommandResult r1 = run_command(study("tiny-sweep.xml", one, "--jobs 1"));
   ASSERT_EQ(r1.exit_code, 0) << r1.output;
   const CommandResult r2 = run_command(study("tiny-sweep.xml", two, "--jobs 2"));
@@ -96,31 +97,35 @@ TEST(StudyRegression, SweepTableIsTheSameOnThreadsAndMpiRanks) {
   for (size_t r = 1; r < reference.size(); ++r) derailed += reference[r][4] == "1";
   EXPECT_GT(derailed, 0);
   EXPECT_LT(derailed, 6);
-  if (!have_mpirun()) GTEST_SKIP() << "mpirun not found (Debian: openmpi-bin)";
-  const CommandResult rm = run_command(mpirun(2) + study("tiny-sweep.xml", mpi));
-  ASSERT_EQ(rm.exit_code, 0) << rm.output;
-  EXPECT_EQ(rows_without_wall_time(mpi / "table.csv"), reference);
-  const auto summary = nlohmann::json::parse(text_of(mpi / "summary.json"));
-  EXPECT_EQ(summary["mode"], "mpi");
-  EXPECT_EQ(summary["workers"], 2);
   // A table made with other settings is not resumed.
   const CommandResult other = run_command(study("tiny-sweep.xml", one, "--set solver.duration=1s"));
   EXPECT_EQ(other.exit_code, 2) << other.output;
   EXPECT_NE(other.output.find("plan.json: error: this directory holds a study made with other settings (fixed)"),
             std::string::npos)
       << other.output;
-  for (const auto& d : {one, two, mpi}) fs::remove_all(d);
+  for (const auto& d : {one, two}) fs::remove_all(d);
 }
 
-TEST(StudyRegression, SearchIsTheSameOnThreadsAndMpiRanks) {
+TEST(StudyRegression, SweepTableIsTheSameOnThreadsAndMpiRanks) {
   if (!have_mpirun()) GTEST_SKIP() << "mpirun not found (Debian: openmpi-bin)";
-  const fs::path local = fresh("search-local"), mpi = fresh("search-mpi");
+  const fs::path local = fresh("sweep-local"), mpi = fresh("sweep-mpi");
+  const CommandResult rl = run_command(study("tiny-sweep.xml", local, "--jobs 2"));
+  ASSERT_EQ(rl.exit_code, 0) << rl.output;
+  const auto reference = rows_without_wall_time(local / "table.csv");
+  ASSERT_EQ(reference.size(), 7u);
+  const CommandResult rm = run_command(mpirun(2) + study("tiny-sweep.xml", mpi));
+  ASSERT_EQ(rm.exit_code, 0) << rm.output;
+  EXPECT_EQ(rows_without_wall_time(mpi / "table.csv"), reference);
+  const auto summary = nlohmann::json::parse(text_of(mpi / "summary.json"));
+  EXPECT_EQ(summary["mode"], "mpi");
+  EXPECT_EQ(summary["workers"], 2);
+  for (const auto& d : {local, mpi}) fs::remove_all(d);
+}
+
+TEST(StudyRegression, SearchBracketsEveryLimitWithinItsTolerance) {
+  const fs::path local = fresh("search-threads");
   const CommandResult rl = run_command(study("tiny-search.xml", local, "--jobs 2"));
   ASSERT_EQ(rl.exit_code, 0) << rl.output;
-  const CommandResult rm = run_command(mpirun(2) + study("tiny-search.xml", mpi));
-  ASSERT_EQ(rm.exit_code, 0) << rm.output;
-  EXPECT_EQ(rows_without_wall_time(mpi / "table.csv"), rows_without_wall_time(local / "table.csv"));
-  EXPECT_EQ(text_of(mpi / "limits.csv"), text_of(local / "limits.csv"));
   // Both grid points found, each bracket no wider than the tolerance.
   std::ifstream in(local / "limits.csv");
   std::string line;
@@ -135,6 +140,19 @@ TEST(StudyRegression, SearchIsTheSameOnThreadsAndMpiRanks) {
     ++found;
   }
   EXPECT_EQ(found, 2);
+  fs::remove_all(local);
+}
+
+TEST(StudyRegression, SearchIsTheSameOnThreadsAndMpiRanks) {
+  if (!have_mpirun()) GTEST_SKIP() << "mpirun not found (Debian: openmpi-bin)";
+  const fs::path local = fresh("search-local"), mpi = fresh("search-mpi");
+  const CommandResult rl = run_command(study("tiny-search.xml", local, "--jobs 2"));
+  ASSERT_EQ(rl.exit_code, 0) << rl.output;
+  const CommandResult rm = run_command(mpirun(2) + study("tiny-search.xml", mpi));
+  ASSERT_EQ(rm.exit_code, 0) << rm.output;
+  EXPECT_EQ(rows_without_wall_time(mpi / "table.csv"), rows_without_wall_time(local / "table.csv"));
+  EXPECT_EQ(text_of(mpi / "limits.csv"), text_of(local / "limits.csv"));
+  EXPECT_NE(text_of(local / "limits.csv").find("found"), std::string::npos);
   for (const auto& d : {local, mpi}) fs::remove_all(d);
 }
 
