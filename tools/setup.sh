@@ -9,7 +9,7 @@ packages=(
   libeigen3-dev libtinyxml2-dev libassimp-dev libbullet-dev libbullet-extras-dev
   libfcl-dev libosmesa6-dev libspectra-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libpng-dev
-  python3-matplotlib openmpi-bin libopenmpi-dev
+  python3-matplotlib python3-numpy python3-scipy openmpi-bin libopenmpi-dev
   libfreetype-dev fonts-dejavu-core ffmpeg chromium chromium-driver
 )
 
