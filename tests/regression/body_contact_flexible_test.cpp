@@ -11,6 +11,7 @@
 #include "solver/model.hpp"
 #include "simulation/simulation.hpp"
 #include "structure/flexible_structure.hpp"
+#include "support/validation_record.hpp"
 
 namespace {
 
@@ -86,13 +87,22 @@ TEST(BodyContactFlexibleRegression, StruckWallsYieldAwayFromTheTrack) {
     std::printf("[walls] %s: peak %.1f kN at %.3f s; the wall top near it moves %.3f mm outwards\n",
                 points[c.point].name.c_str(), 1e-3 * r.max_force, t, 1e3 * yield);
     EXPECT_GT(yield, 0.05e-3) << points[c.point].name;
+    using quakerail::testing::Reference;
+    const std::string name = points[c.point].name;
+    quakerail::testing::expect_case({"C-walls", "60 m viaduct, walls 6 cm off: " + name + " peak force",
+                                     c.point == 0 ? 33.91 : 64.30, 1e-3 * r.max_force, "kN", 0.01, true,
+                                     Reference::Regression, "pinned from 46c228a"});
+    quakerail::testing::expect_case({"C-walls", "60 m viaduct, walls 6 cm off: " + name + " its wall top moves out",
+                                     c.point == 0 ? 1.856 : 4.243, 1e3 * yield, "mm", 0.01, true, Reference::Regression,
+                                     "pinned from 46c228a; the same run without Γ as the reference", 3});
   }
 }
 
 // The rigid-body engine applies the same contact law on the same moving Γ and
 // advances the modes by itself (docs/model.md): its blows on the walls agree
-// with the modal solver's. Tolerance 2 %: the two integrators differ by
-// O(Δt) in the impacts (docs/validation.md §G); the peaks here agree to 0.04 %.
+// with the modal solver's. Measured: peaks within 0.04 %, times within 0.1 ms;
+// bounds 0.2 % and 0.5 ms (the two integrators differ by O(Δt) in the impacts,
+// docs/validation.md G).
 TEST(BodyContactFlexibleRegression, BulletEngineStrikesTheWallsAlike) {
   const auto modal = walled_viaduct(true, "newmark");
   const auto bullet = walled_viaduct(true, "bullet");
@@ -108,8 +118,13 @@ TEST(BodyContactFlexibleRegression, BulletEngineStrikesTheWallsAlike) {
     std::printf("[walls] %s: modal %.4f kN at %.4f s, bullet %.4f kN at %.4f s\n",
                 modal.body_contact->points[p].name.c_str(), 1e-3 * ra[p].max_force, ra[p].max_time,
                 1e-3 * rb[p].max_force, rb[p].max_time);
-    EXPECT_NEAR(rb[p].max_force, ra[p].max_force, 0.02 * ra[p].max_force);
-    EXPECT_NEAR(rb[p].max_time, ra[p].max_time, 5e-3);
+    const std::string name = modal.body_contact->points[p].name;
+    quakerail::testing::expect_case({"C-walls", "60 m viaduct: " + name + " peak force, bullet against newmark",
+                                     1e-3 * ra[p].max_force, 1e-3 * rb[p].max_force, "kN", 2e-3, true,
+                                     quakerail::testing::Reference::CrossCheck, "the Newmark solver on the same scene"});
+    quakerail::testing::expect_case({"C-walls", "60 m viaduct: " + name + " time of the peak, bullet against newmark",
+                                     ra[p].max_time, rb[p].max_time, "s", 5e-4, false,
+                                     quakerail::testing::Reference::CrossCheck, "the Newmark solver on the same scene", 5});
   }
 }
 

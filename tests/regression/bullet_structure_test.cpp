@@ -71,7 +71,7 @@ double peak_abs(const quakerail::solver::Simulation& s, const std::string& name)
 //    ringing of ~10 periods drifts by up to 0.13 rad: a difference of up to
 //    13 % of that vibration's amplitude (≈ 20 kN, a third of the force's
 //    range here) while it rings, a few per cent of the range on RMS.
-//  - the bodies: the 2 %.
+//  - the bodies: the acceptance bound of 2 %.
 TEST(BulletStructure, GirderCrossingAgreesWithTheModalSolver) {
   namespace qs = quakerail::solver;
   const qs::Model modal_model = girder_model("newmark"), bullet_model = girder_model("bullet");

@@ -50,10 +50,10 @@ double wheelset_range(const qs::Simulation& sim, double from, double to) {
 
 }  // namespace
 
-// The one-wave test: scenes/low-amplitude.xml with a single wave of
+// The one-wave test: scenes/low-amplitude.xml with a single wave of
 // 0.02 m/s² and 12 s. With the earlier car (primary kx 85 MN/m) wheelset 1's
 // range in the last second was 16.6–16.7 mm at 300–400 km/h (flange to
-// flange); the bound 0.5 mm is the issue's. Measured (modal and bullet alike):
+// flange); the bound 0.5 mm is the acceptance bound. Measured (modal and bullet alike):
 // 0.0027 mm at 300 km/h, 0.0021 mm at 400 km/h.
 TEST(RunningStability, OneWaveDecaysAtHighSpeedWithEitherEngine) {
   for (const char* method : {"newmark", "bullet"})
@@ -158,7 +158,7 @@ TEST(RunningStability, StabilityCommandOnTheDefaultCar) {
             "speed [km/h],mode,frequency [Hz],damping ratio [1],real part [1/s],kind,hunting-type,description");
 }
 
-// The ramp finds the nonlinear critical speed above 400 km/h (the issue's
+// The ramp finds the nonlinear critical speed above 400 km/h (the acceptance
 // bound). A fast ramp (−10 km/h/s, 70 s of running) lags the slow ones the
 // documentation reports (docs/validation.md): it can only find the hunting
 // dying out later, at a lower speed, so its result bounds the slow ramp's from
