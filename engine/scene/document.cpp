@@ -45,6 +45,8 @@ RawNode convert_element(const tinyxml2::XMLElement* e, const std::string& file,
 
 RawNode parse_document(const std::string& xml, const std::string& file, const std::string& directory,
                        int depth, std::vector<std::string>& include_stack) {
+  if (xml.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw InputError({file, 1}, "the file is empty: expected an XML document with a root element");
   tinyxml2::XMLDocument doc;
   const tinyxml2::XMLError status = doc.Parse(xml.data(), xml.size());
   if (status != tinyxml2::XML_SUCCESS) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "contact/conicity.hpp"
 #include "contact/wheel_rail.hpp"
 #include "support/validation_record.hpp"
 
@@ -19,7 +20,10 @@ const ContactGeometryTable& shinkansen() {
       ContactGeometryTable::build(make_shinkansen_arc_wheel(), make_jis60_rail(), TrackGauge{}, WheelRailParameters{});
   return t;
 }
-double equivalent_conicity(const ContactGeometryTable& t, double amplitude) {
+// Δr(y)/(2y): the secant conicity at one shift. EN 15302's equivalent conicity
+// (contact::equivalent_conicity, from the kinematic wavelength) equals it only
+// where Δr is linear in y; for S1002 on UIC60 the two differ by 11 % at 3 mm.
+double secant_conicity(const ContactGeometryTable& t, double amplitude) {
   ContactGeometry out_left, out_right;
   t.lookup(amplitude, out_left);    // this wheel moves towards its flange
   t.lookup(-amplitude, out_right);  // the opposite wheel moves away from its own
@@ -36,7 +40,7 @@ TEST(ContactGeometry, DerivedShinkansenNumbers) {
   const auto& t = shinkansen();
   std::printf("b0 = %.6f m, u_F = %.4f mm, u_G = %.5f m, flangeway clearance = %.4f mm, lambda_eq(3 mm) = %.5f\n",
               t.nominal_half_spacing(), 1e3 * t.derived_field_limit(), t.derived_gauge_limit(),
-              1e3 * t.flangeway_clearance(), equivalent_conicity(t, 0.003));
+              1e3 * t.flangeway_clearance(), secant_conicity(t, 0.003));
   expect_case({"A-geometry", "Default profiles, contact half-spacing b0", 1.360 / 2 + 0.0665, t.nominal_half_spacing(),
                "m", 1e-5, false, Reference::ClosedForm, "back-to-back/2 + taping line 66.5 mm", 5});
   const std::string pinned = "pinned from 552af66";
@@ -52,9 +56,12 @@ TEST(ContactGeometry, DerivedShinkansenNumbers) {
 // 1:16) usually quoted for the Shinkansen arc tread is not reached: a known gap
 // of the reconstructed profiles (docs/validation.md A), not tuned away.
 TEST(ContactGeometry, ShinkansenEquivalentConicity) {
-  expect_case({"A-geometry", "Default profiles, equivalent conicity at 3 mm", 0.0506,
-               equivalent_conicity(shinkansen(), 0.003), "", 1e-4, false, Reference::Regression,
+  expect_case({"A-geometry", "Default profiles, secant conicity Δr/(2y) at y = 3 mm", 0.0506,
+               secant_conicity(shinkansen(), 0.003), "", 1e-4, false, Reference::Regression,
                "pinned from 552af66", 3});
+  expect_case({"A-geometry", "Default profiles, equivalent conicity (EN 15302) at 3 mm", 0.0506,
+               quakerail::contact::equivalent_conicity(shinkansen(), 0.003), "", 1e-4, false, Reference::Regression,
+               "pinned from 358223e", 3});
 }
 
 // A cone on a crowned rail changes its rolling radius by exactly λ·d_y (tolerance 1e-3).
@@ -62,7 +69,7 @@ TEST(ContactGeometry, ConeConicityIsItsSlope) {
   for (double cone : {0.05, 0.2}) {
     const auto t = ContactGeometryTable::build(make_conical_wheel(cone), make_jis60_rail(), TrackGauge{},
                                                WheelRailParameters{});
-    EXPECT_NEAR(equivalent_conicity(t, 0.002), cone, 1e-3) << cone;
+    EXPECT_NEAR(secant_conicity(t, 0.002), cone, 1e-3) << cone;
   }
 }
 
@@ -96,7 +103,7 @@ TEST(ContactGeometry, ManchesterProfilesBuild) {
                                              read_simpack_profile(dir + "MBench_UIC60_v3.prr"), TrackGauge{},
                                              WheelRailParameters{});
   std::printf("S1002/UIC60: b0 = %.5f m, u_F = %.5f m, clearance = %.5f m, lambda_eq(3 mm) = %.4f\n",
-              t.nominal_half_spacing(), t.derived_field_limit(), t.flangeway_clearance(), equivalent_conicity(t, 0.003));
+              t.nominal_half_spacing(), t.derived_field_limit(), t.flangeway_clearance(), secant_conicity(t, 0.003));
   ContactGeometry g;
   double max_angle = 0;
   for (double d_y = 0; d_y < 0.015; d_y += 2e-4) {
@@ -110,6 +117,9 @@ TEST(ContactGeometry, ManchesterProfilesBuild) {
                Reference::Regression, pinned});
   expect_case({"A-geometry", "S1002/UIC60, flangeway clearance", 5.30, 1e3 * t.flangeway_clearance(), "mm", 0.01, false,
                Reference::Regression, pinned, 3});
-  expect_case({"A-geometry", "S1002/UIC60, equivalent conicity at 3 mm", 0.1607, equivalent_conicity(t, 0.003), "",
-               1e-4, false, Reference::Regression, pinned});
+  expect_case({"A-geometry", "S1002/UIC60, secant conicity Δr/(2y) at y = 3 mm", 0.1607, secant_conicity(t, 0.003),
+               "", 1e-4, false, Reference::Regression, pinned});
+  expect_case({"A-geometry", "S1002/UIC60, equivalent conicity (EN 15302) at 3 mm", 0.1781,
+               quakerail::contact::equivalent_conicity(t, 0.003), "", 1e-4, false, Reference::Regression,
+               "pinned from 358223e"});
 }

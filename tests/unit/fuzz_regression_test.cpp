@@ -109,7 +109,7 @@ void expect_read_or_clean_error(const fs::path& p, bool with_line, Read read) {
     const std::string message = e.what();
     const std::string prefix = p.string() + ":";
     EXPECT_EQ(message.rfind(prefix, 0), 0u) << message;
-    if (with_line && fs::file_size(p) > 0) {  // an empty file has no line to name
+    if (with_line) {
       EXPECT_GT(e.where().line, 0) << message;
       EXPECT_EQ(message.rfind(prefix + std::to_string(e.where().line) + ": error: ", 0), 0u) << message;
     } else {
@@ -180,7 +180,7 @@ TEST(FuzzRegression, MalformedScenesAreRefusedAtTheirLine) {
       {"duration-unit-repeated.xml", 11, "unit 's s'"},
       {"include-missing-file.xml", 3, "no-such-vehicle.xml"},
       {"nul-byte-in-attribute.xml", 2, "broken XML"},
-      {"empty.xml", 0, "EMPTY_DOCUMENT"},  // no line to name
+      {"empty.xml", 1, "the file is empty"},
   };
   for (const auto& c : cases) {
     const fs::path p = kFindings / "scene" / c.file;
