@@ -13,6 +13,7 @@
 #include "solver/model.hpp"
 #include "simulation/simulation.hpp"
 #include "support/cli.hpp"
+#include "support/validation_record.hpp"
 #include "vehicle/modes.hpp"
 
 namespace fs = std::filesystem;
@@ -149,6 +150,23 @@ TEST(RunningStability, StabilityCommandOnTheDefaultCar) {
     EXPECT_GE(m.at("damping_ratio").get<double>(), 0.05) << m.dump();
   }
   EXPECT_GE(lateral, 6) << "car body sway, roll and yaw and the bogies' lateral modes";
+  // The documented numbers (docs/model-stability.md), pinned beside the acceptance bounds above.
+  double least = 1.0;
+  for (const json& m : j.at("modes_at_scene_speed")) {
+    const double f = m.at("frequency_hz").get<double>();
+    if (f > 0 && f <= 20) least = std::min(least, m.at("damping_ratio").get<double>());
+  }
+  using quakerail::testing::Reference;
+  quakerail::testing::expect_case({"B-default-car", "default car at 300 km/h: least damping ratio of the modes below 20 Hz",
+                                   6.45, 100 * least, "%", 0.01, false, Reference::Regression, "pinned from 96e3903", 3});
+  quakerail::testing::expect_case(
+      {"B-default-car", "default car at 300 km/h: least damped hunting-type mode (car body yaw–roll), damping ratio", 7.22,
+       100 * j.at("least_damped_hunting_mode").at("damping_ratio").get<double>(), "%", 0.01, false,
+       Reference::Regression, "pinned from 96e3903", 3});
+  quakerail::testing::expect_case(
+      {"B-default-car", "default car at 300 km/h: that mode's frequency", 1.919,
+       j.at("least_damped_hunting_mode").at("frequency_hz").get<double>(), "Hz", 1e-3, false, Reference::Regression,
+       "pinned from 96e3903", 4});
   // The Shinkansen arc tread on JIS 60 (docs/model-contact.md): 0.0506.
   EXPECT_NEAR(j.at("equivalent_conicity_3mm").get<double>(), 0.0506, 5e-4);
   for (const char* file : {"eigenvalues.csv", "stability.png", "stability.svg"})
@@ -174,6 +192,9 @@ TEST(RunningStability, RampFindsTheNonlinearCriticalSpeedAbove400) {
   EXPECT_FALSE(j.at("ramp").at("hunting_at_end").get<bool>());
   ASSERT_TRUE(j.at("nonlinear_critical_speed_km_per_h").is_number()) << j.dump(2);
   EXPECT_GE(j.at("nonlinear_critical_speed_km_per_h").get<double>(), 400.0);
+  quakerail::testing::expect_case({"B-default-car", "default car: nonlinear critical speed, ramp 1000 → 300 km/h at −10 km/h/s",
+                                   410.0, j.at("nonlinear_critical_speed_km_per_h").get<double>(), "km/h", 1.0, false,
+                                   quakerail::testing::Reference::Regression, "pinned from 96e3903 (newmark)"});
   EXPECT_TRUE(fs::exists(out / "bifurcation.csv"));
 }
 
