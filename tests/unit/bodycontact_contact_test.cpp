@@ -1,7 +1,7 @@
 // Car body – structure contact (docs/model-bodycontact.md; docs/model.md §5b
 // "Car body – railway structure contact"): Γ built from a wall mesh and
 // clipped to L1–L2, FCL closest points, F_C(δ_C) from the table, damping,
-// momentum exchange with the structure, BVH refit and the generalised forces.
+// energy of a bounce, BVH refit and the generalised forces.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -190,7 +190,7 @@ TEST(BodyContactSurface, RefitFollowsMovedVertices) {
 /// A rigid mass of half a car body thrown sideways at a rigid wall (one censor
 /// point), integrated with velocity Verlet at a small step.
 struct Bounce {
-  double rebound_speed, kinetic_loss, damper_work, impulse_on_structure, momentum_change;
+  double rebound_speed, kinetic_loss, damper_work;
 };
 Bounce bounce(double damping, double approach_speed) {
   Surface s = make_surface();
@@ -219,20 +219,20 @@ Bounce bounce(double damping, double approach_speed) {
     const double damper_power =
         now.inside && now.delta > 0 ? (now.normal_force - s.law.table_force(now.delta)) * now.delta_rate : 0;
     b.damper_work += damper_power * dt;
-    b.impulse_on_structure += -0.5 * (f + f_new) * dt;
     f = f_new;
     v = v_new;
   }
   b.rebound_speed = v;
   b.kinetic_loss = 0.5 * mass * (approach_speed * approach_speed - v * v);
-  b.momentum_change = mass * (v - (-approach_speed));
   return b;
 }
 
-TEST(BodyContactForce, UndampedBounceIsElasticAndMomentumGoesToTheStructure) {
+// The structure's side of the blow (the reaction on its modes) is tested where
+// the structure can respond: BodyContactFlexible.ContactOnAShellWallLoadsItsModesOppositely
+// (virtual work) and BodyContactFlexibleRegression.StruckWallsYieldAwayFromTheTrack.
+TEST(BodyContactForce, UndampedBounceIsElastic) {
   const Bounce b = bounce(0.0, 1.0);
   EXPECT_NEAR(b.rebound_speed, 1.0, 1e-4);
-  EXPECT_NEAR(b.impulse_on_structure, -b.momentum_change, 1e-6 * b.momentum_change);
 }
 
 TEST(BodyContactForce, DampedBounceLosesExactlyTheDamperWork) {
@@ -241,7 +241,6 @@ TEST(BodyContactForce, DampedBounceLosesExactlyTheDamperWork) {
   EXPECT_GT(b.rebound_speed, 0.0);
   EXPECT_GT(b.damper_work, 0.0);
   EXPECT_NEAR(b.kinetic_loss, b.damper_work, 2e-3 * b.damper_work);
-  EXPECT_NEAR(b.impulse_on_structure, -b.momentum_change, 1e-6 * b.momentum_change);
 }
 
 TEST(BodyContactForce, GeneralisedForcesAreTheTransposeOfTheKinematics) {
