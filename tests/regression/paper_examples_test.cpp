@@ -60,12 +60,12 @@ std::vector<std::string> csv_cells(const std::string& line) {
   return cells;
 }
 
-PaperRun run_paper_scene(const std::string& scene, const std::string& solver) {
+PaperRun run_paper_scene(const std::string& scene, const std::string& solver, const std::string& duration = "3s") {
   const fs::path out = fs::temp_directory_path() / ("quakerail-paper-" + scene + "-" + solver);
   fs::remove_all(out);
   const quakerail::testing::CommandResult command = quakerail::testing::run_quakerail(
       "run " + quakerail::testing::source_path("scenes/" + scene + ".xml") + " --out " + out.string() +
-      " --solver " + solver + " --quiet --set solver.duration=3s --set output.rate=100Hz");
+      " --solver " + solver + " --quiet --set solver.duration=" + duration + " --set output.rate=100Hz");
   PaperRun r;
   r.exit_code = command.exit_code;
   r.output = command.output;
@@ -233,4 +233,31 @@ TEST(PaperExamples, Example2LeaningRightWallIsStruckFirstThenTheLeft) {
     SCOPED_TRACE(solver);
     example_2(solver);
   }
+}
+
+// Example 1 on the 300 m flexible viaduct (200 modes, the walls' shells as Γ),
+// Bullet, cut to 1.5 s: its derailments come earlier than on the stiff
+// structure, on wheelset 2 first, the left wheel to the gauge side and the
+// right to the field side in the same step, then wheelset 4 alike.
+TEST(PaperExamples, Example1OnTheViaductDerailsOnWheelsetTwo) {
+  const PaperRun r = run_paper_scene("paper-example-1-viaduct", "bullet", "1.5s");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const int kind = r.column("kind"), wheelset = r.column("wheelset"), wheel = r.column("wheel"), side = r.column("side");
+  ASSERT_TRUE(kind >= 0 && wheelset >= 0 && wheel >= 0 && side >= 0);
+  std::vector<std::vector<std::string>> derailments;
+  for (const auto& e : r.events)
+    if (e[kind] == "derailment") derailments.push_back(e);
+  ASSERT_EQ(derailments.size(), 4u) << "wheelsets 2 and 4, both wheels each, by 1.5 s";
+  const char* expected[4][3] = {{"2", "left", "gauge"}, {"2", "right", "field"}, {"4", "left", "gauge"}, {"4", "right", "field"}};
+  for (size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(derailments[i][wheelset], expected[i][0]) << i;
+    EXPECT_EQ(derailments[i][wheel], expected[i][1]) << i;
+    EXPECT_EQ(derailments[i][side], expected[i][2]) << i;
+  }
+  EXPECT_EQ(derailments[0][0], derailments[1][0]) << "both wheels of wheelset 2 in the same step";
+  const char* pinned = "pinned from 06e99b6";
+  expect_case({"F-viaduct", "F ex. 1 on the 300 m viaduct, bullet: first derailment (wheelset 2)", 1.4742,
+               std::stod(derailments[0][0]), "s", 1e-3, false, Reference::Regression, pinned, 5});
+  expect_case({"F-viaduct", "F ex. 1 on the 300 m viaduct, bullet: wheelset 4 derails", 1.4839,
+               std::stod(derailments[2][0]), "s", 1e-3, false, Reference::Regression, pinned, 5});
 }
