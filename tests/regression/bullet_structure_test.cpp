@@ -12,6 +12,7 @@
 #include "scene/document.hpp"
 #include "solver/model.hpp"
 #include "simulation/simulation.hpp"
+#include "support/validation_record.hpp"
 
 namespace {
 
@@ -100,6 +101,21 @@ TEST(BulletStructure, GirderCrossingAgreesWithTheModalSolver) {
   EXPECT_GE(quakerail::compare::worst_nrms(c, ".y"), 0.0);
   EXPECT_LT(quakerail::compare::worst_nrms(c, ".y"), 0.02);
   EXPECT_LT(quakerail::compare::worst_nrms(c, ".z"), 0.02);
+  // The bounds above are the acceptance bounds (docs/validation.md G); the
+  // measured agreement is pinned, 2 % of each NRMS (they are differences of
+  // two integrators at rounding to 1e-3 level: a change in either shows).
+  const auto pin = [&](const std::string& what, double expected, double nrms) {
+    quakerail::testing::expect_case({"G-girder", "C4 girder, Takeda bearing, 1.2 s: " + what + " NRMS", expected,
+                                     100 * nrms, "%", 0.02, true, quakerail::testing::Reference::Regression,
+                                     "pinned from 8133967", 3});
+  };
+  pin("deck midspan vertical", 1.36e-4, uz->nrms);
+  pin("deck midspan lateral", 6.82e-3, uy->nrms);
+  pin("bearing force", 8.03e-3, spring->nrms);
+  pin("worst wheel vertical force", 0.85, worst_vertical_force);
+  pin("worst wheel lateral force", 0.273, worst_lateral_force);
+  pin("worst body lateral", 2.32e-2, quakerail::compare::worst_nrms(c, ".y"));
+  pin("worst body vertical", 3.19e-3, quakerail::compare::worst_nrms(c, ".z"));
 
   // The deck deflects by centimetres under the car in both, the peaks agree,
   // and the bearing yields in both (its history committed once per step).
@@ -109,7 +125,9 @@ TEST(BulletStructure, GirderCrossingAgreesWithTheModalSolver) {
               1e3 * peak_modal, 1e3 * peak_bullet, peak_abs(modal, "structure.spring1.force"),
               peak_abs(bullet, "structure.spring1.force"));
   EXPECT_GT(peak_modal, 0.005);
-  EXPECT_NEAR(peak_bullet, peak_modal, 0.005 * peak_modal);
+  quakerail::testing::expect_case({"G-girder", "C4 girder: peak midspan deflection, bullet against newmark",
+                                   1e3 * peak_modal, 1e3 * peak_bullet, "mm", 1e-4, true,
+                                   quakerail::testing::Reference::CrossCheck, "the Newmark solver on the same scene", 6});
   EXPECT_GT(peak_abs(modal, "structure.spring1.force"), 10e3);
   EXPECT_GT(peak_abs(bullet, "structure.spring1.force"), 10e3);
   // The rails under the wheels follow the deck in the Bullet run too.
