@@ -138,3 +138,43 @@ TEST(BulletStructure, GirderCrossingAgreesWithTheModalSolver) {
       EXPECT_NEAR(e.time_b, e.time_a, 1e-3);
     }
 }
+
+namespace {
+
+// The paper's excitation on the 300 m viaduct (200 modes), both engines to
+// 1.6 s: compared until the first derailment (docs/validation.md G, "On a
+// flexible structure"). Acceptance: bodies within 2 % NRMS, derailment times
+// within 0.05 s; the measured agreement pinned (2 % of each NRMS, 1 ms).
+TEST(BulletStructure, ViaductUnderThePaperExcitationAgreesUntilDerailment) {
+  namespace qs = quakerail::solver;
+  auto model = [](const char* method) {
+    return qs::compile(quakerail::scene::read_scene(kSource + "/scenes/paper-excitation-viaduct.xml",
+                                                    {{"solver.method", method}, {"solver.duration", "1.6 s"}}));
+  };
+  const qs::Model newmark_model = model("newmark"), bullet_model = model("bullet");
+  qs::Simulation newmark(newmark_model), bullet(bullet_model);
+  ASSERT_EQ(newmark.run().status, qs::RunStatus::Completed);
+  ASSERT_EQ(bullet.run().status, qs::RunStatus::Completed);
+  const auto c = quakerail::compare::compare_runs(newmark, bullet, "newmark", "bullet");
+  ASSERT_GT(c.derailment_a, 0.0);
+  ASSERT_GT(c.derailment_b, 0.0);
+  EXPECT_NEAR(c.derailment_b, c.derailment_a, 0.05);
+  const auto lateral = quakerail::compare::worst_nrms_of(c, ".y"), vertical = quakerail::compare::worst_nrms_of(c, ".z");
+  EXPECT_EQ(lateral.channels, 7) << "the car body, bogies and wheelsets";
+  EXPECT_EQ(vertical.channels, 7);
+  EXPECT_LT(lateral.value, 0.02);
+  EXPECT_LT(vertical.value, 0.02);
+  using quakerail::testing::expect_case;
+  using quakerail::testing::Reference;
+  const char* pinned = "pinned from 42e1d36";
+  expect_case({"G-viaduct", "paper-excitation-viaduct: first derailment, newmark", 1.4540, c.derailment_a, "s", 1e-3,
+               false, Reference::Regression, pinned, 5});
+  expect_case({"G-viaduct", "paper-excitation-viaduct: first derailment, bullet", 1.4570, c.derailment_b, "s", 1e-3,
+               false, Reference::Regression, pinned, 5});
+  expect_case({"G-viaduct", "paper-excitation-viaduct, until derailment: worst body lateral NRMS", 0.786,
+               100 * lateral.value, "%", 0.02, true, Reference::Regression, pinned, 3});
+  expect_case({"G-viaduct", "paper-excitation-viaduct, until derailment: worst body vertical NRMS", 0.694,
+               100 * vertical.value, "%", 0.02, true, Reference::Regression, pinned, 3});
+}
+
+}  // namespace
