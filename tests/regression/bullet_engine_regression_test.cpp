@@ -344,4 +344,47 @@ TEST(BulletEngineRegression, LargeRollSceneRunsToCompletion) {
   EXPECT_LT(peak, 60.0 * M_PI / 180);  // rolled, not overturned
 }
 
+// Large-rotation kinematics against the Newmark solver's small-angle model
+// (docs/validation.md G): a different, more complete model, so the two part;
+// how far is pinned. The low-amplitude scene over its 8 s, and the paper's
+// excitation over 8 s, where the large-rotation car does not derail.
+TEST(BulletEngineRegression, LargeRotationPartsFromTheSmallAngleModelAsDocumented) {
+  namespace qs = quakerail::solver;
+  auto run = [](const std::string& scene, const char* method) {
+    return qs::compile(quakerail::scene::read_scene(kSource + "/scenes/" + scene + ".xml",
+                                                    {{"solver.method", method},
+                                                     {"solver.bullet-kinematics", "large-rotation"},
+                                                     {"solver.duration", "8 s"}}));
+  };
+  const char* pinned = "pinned from b958b8d";
+  {
+    const qs::Model a_model = run("low-amplitude", "newmark"), b_model = run("low-amplitude", "bullet");
+    qs::Simulation a(a_model), b(b_model);
+    ASSERT_EQ(a.run().status, qs::RunStatus::Completed);
+    ASSERT_EQ(b.run().status, qs::RunStatus::Completed);
+    const auto c = quakerail::compare::compare_runs(a, b, "newmark", "bullet");
+    const auto lateral = quakerail::compare::worst_nrms_of(c, ".y");
+    EXPECT_EQ(lateral.channels, 7);
+    EXPECT_LT(c.derailment_a, 0.0);
+    EXPECT_LT(c.derailment_b, 0.0);
+    expect_case({"G-large-rotation", "low-amplitude, 8 s: worst body lateral NRMS, large-rotation against newmark",
+                 11.26, 100 * lateral.value, "%", 0.02, true, Reference::Regression, pinned, 4});
+  }
+  {
+    const qs::Model a_model = run("paper-excitation-stiff", "newmark"),
+                    b_model = run("paper-excitation-stiff", "bullet");
+    qs::Simulation a(a_model), b(b_model);
+    ASSERT_EQ(a.run().status, qs::RunStatus::Completed);
+    ASSERT_EQ(b.run().status, qs::RunStatus::Completed);
+    const auto c = quakerail::compare::compare_runs(a, b, "newmark", "bullet");
+    EXPECT_LT(c.derailment_b, 0.0) << "the large-rotation car does not derail in 8 s";
+    const auto lateral = quakerail::compare::worst_nrms_of(c, ".y");
+    EXPECT_EQ(lateral.channels, 7);
+    expect_case({"G-large-rotation", "paper excitation: newmark's first derailment (the window's end)", 1.7471,
+                 c.derailment_a, "s", 1e-3, false, Reference::Regression, pinned, 5});
+    expect_case({"G-large-rotation", "paper excitation, until then: worst body lateral NRMS, large-rotation against newmark",
+                 24.21, 100 * lateral.value, "%", 0.02, true, Reference::Regression, pinned, 4});
+  }
+}
+
 }  // namespace
