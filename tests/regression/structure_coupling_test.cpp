@@ -99,46 +99,63 @@ TEST(StructureCoupling, SlowCrossingMatchesTheStaticInfluenceLine) {
 
 // The no-mode limit: a girder 1e12 times stiffer than the C4 beam (static deflection under the car ~1e-10 m; the difference falls as 1/E: 15 % of the wheel forces at 1e6, 0.2 % at 1e9), long enough to
 // carry the car for the whole run, gives the rigid structure's response under a
-// lateral sine (the rails then move with the ground). The modal solver's
-// coupled iteration; the Bullet engine's partitioned step differs from its
-// own rigid run by 1.6e-6 m (wheelset y) and 0.42 % of the wheels' peak forces
-// at the flange impacts (docs/validation.md G).
+// lateral sine (the rails then move with the ground): the Newmark solver's
+// coupled iteration to rounding; the Bullet engine's partitioned step within
+// 1.2e-5 of the peaks (pinned; docs/validation.md G).
 TEST(StructureCoupling, StiffStructureIsTheRigidLimit) {
-  const std::string common = R"(
+  for (const std::string method : {"newmark", "bullet"}) {
+    SCOPED_TRACE(method);
+    const std::string common = R"(
   <train speed="300 km/h" start="20 m"><car/></train>
   <track/>
   <excitation><lateral><sine frequency="1 Hz" amplitude="2 m/s^2" waves="1"/></lateral></excitation>
-  <solver method="newmark" duration="1 s"/>
+  <solver method=")" + method + R"(" duration="1 s"/>
   <output rate="1000 Hz" channels="bodies wheels"/>
 )";
-  const auto rigid_model = compile_text(common + "<structure kind=\"rigid\"/>\n");
-  const auto stiff_model = compile_text(common + R"(<structure kind="modal" modes="10">
+    const auto rigid_model = compile_text(common + "<structure kind=\"rigid\"/>\n");
+    const auto stiff_model = compile_text(common + R"(<structure kind="modal" modes="10">
     <girder-bridge span="400 m" elements="100" youngs-modulus="2.87e21 Pa"/>
   </structure>
 )");
-  quakerail::solver::Simulation rigid(rigid_model), stiff(stiff_model);
-  ASSERT_EQ(rigid.run().status, quakerail::solver::RunStatus::Completed);
-  ASSERT_EQ(stiff.run().status, quakerail::solver::RunStatus::Completed);
-  for (const std::string channel : {"car1.carbody.y", "car1.wheelset1.y", "car1.wheelset1.left.lateral-force",
-                                    "car1.wheelset1.left.vertical-force"}) {
-    const auto& a = rigid.history();
-    const auto& b = stiff.history();
-    const int ca = a.channel_index(channel), cb = b.channel_index(channel);
-    ASSERT_GE(ca, 0);
-    ASSERT_GE(cb, 0);
-    ASSERT_EQ(a.rows(), b.rows());
-    double difference = 0.0, scale = 0.0;
-    for (size_t r = 0; r < a.rows(); ++r) {
-      difference = std::max(difference, std::abs(a.value(r, ca) - b.value(r, cb)));
-      scale = std::max(scale, std::abs(a.value(r, ca)));
+    quakerail::solver::Simulation rigid(rigid_model), stiff(stiff_model);
+    ASSERT_EQ(rigid.run().status, quakerail::solver::RunStatus::Completed);
+    ASSERT_EQ(stiff.run().status, quakerail::solver::RunStatus::Completed);
+    for (const std::string channel : {"car1.carbody.y", "car1.wheelset1.y", "car1.wheelset1.left.lateral-force",
+                                      "car1.wheelset1.left.vertical-force"}) {
+      const auto& a = rigid.history();
+      const auto& b = stiff.history();
+      const int ca = a.channel_index(channel), cb = b.channel_index(channel);
+      ASSERT_GE(ca, 0);
+      ASSERT_GE(cb, 0);
+      ASSERT_EQ(a.rows(), b.rows());
+      double difference = 0.0, scale = 0.0;
+      for (size_t r = 0; r < a.rows(); ++r) {
+        difference = std::max(difference, std::abs(a.value(r, ca) - b.value(r, cb)));
+        scale = std::max(scale, std::abs(a.value(r, ca)));
+      }
+      std::printf("[coupling] %s stiff vs rigid %s: max difference %.3e of peak %.3e\n", method.c_str(),
+                  channel.c_str(), difference, scale);
+      if (method == "newmark") {
+        // The coupled iteration: the difference falls as 1/E (0.2 % of the wheel
+        // forces at 1e9 × stiffer): 2e-6 expected at 1e12; bound 1e-5.
+        quakerail::testing::expect_case({"C-coupling", "C girder 10¹² × stiffer against the rigid structure: " +
+                                                           channel + ", max difference / peak",
+                                         0.0, difference / scale, "", 1e-5, false,
+                                         quakerail::testing::Reference::ClosedForm, "the rigid limit (no modes)", 2});
+      } else {
+        // Bullet's partitioned step kicks every mode by dt·Φᵀ·F however stiff it
+        // is: it reaches the rigid limit as dt → 0, not as E grows. Pinned.
+        EXPECT_LT(difference / scale, 0.01) << channel;
+        const double pinned = channel == "car1.carbody.y"                      ? 1.456e-6
+                              : channel == "car1.wheelset1.y"                    ? 1.141e-5
+                              : channel == "car1.wheelset1.left.lateral-force" ? 3.447e-4
+                                                                                 : 7.18e-5;
+        quakerail::testing::expect_case({"C-coupling", "Bullet, the same girder against its own rigid run: " + channel +
+                                                           ", max difference / peak",
+                                         pinned, difference / scale, "", 0.05, true,
+                                         quakerail::testing::Reference::Regression, "pinned from 91374f5", 3});
+      }
     }
-    std::printf("[coupling] stiff vs rigid %s: max difference %.3e of peak %.3e\n", channel.c_str(), difference, scale);
-    // The difference falls as 1/E (0.2 % of the wheel forces at 1e9 × stiffer):
-    // 2e-6 expected at 1e12; bound 1e-5.
-    quakerail::testing::expect_case({"C-coupling", "C girder 10¹² × stiffer against the rigid structure: " + channel +
-                                                       ", max difference / peak",
-                                     0.0, difference / scale, "", 1e-5, false,
-                                     quakerail::testing::Reference::ClosedForm, "the rigid limit (no modes)", 2});
   }
 }
 
