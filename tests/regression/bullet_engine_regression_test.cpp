@@ -291,8 +291,9 @@ TEST(BulletEngineRegression, UnknownSolverIsBadInput) {
 // in both runs and compares its monitor and the wheel forces. 1.6 s: the first
 // car on the girder from 0.84 s. Bounds as BulletStructure.GirderCrossing…
 TEST(BulletEngineRegression, CompareOnAFlexibleStructure) {
+  // The whole scene (3.6 s, four cars over the girder at its second resonance speed).
   const auto dir = std::filesystem::temp_directory_path() / "quakerail-compare-bridge";
-  ASSERT_EQ(compare("bridge-resonance.xml", dir, " --set solver.duration=1.6s"), 0);
+  ASSERT_EQ(compare("bridge-resonance.xml", dir, ""), 0);
   for (const char* solver : {"newmark", "bullet"}) {
     const auto summary = nlohmann::json::parse(read_all(dir / solver / "summary.json"));
     EXPECT_EQ(summary["status"], "completed") << solver;
@@ -304,16 +305,25 @@ TEST(BulletEngineRegression, CompareOnAFlexibleStructure) {
   const auto cmp = comparison(dir);
   const double structure = cmp["worst_nrms"]["structure_vertical"].get<double>();
   const double wheels = cmp["worst_nrms"]["wheel_vertical_force"].get<double>();
-  std::printf("bridge-resonance, 1.6 s: NRMS midspan uz %.2e, worst wheel vertical force %.4f\n", structure, wheels);
+  const double wheels_lateral = cmp["worst_nrms"]["wheel_lateral_force"].get<double>();
+  const double bodies = cmp["worst_nrms"]["vertical"].get<double>();
+  std::printf("bridge-resonance, 3.6 s: NRMS midspan uz %.4e, worst wheel vertical force %.4e, lateral %.4e, bodies "
+              "vertical %.4e\n", structure, wheels, wheels_lateral, bodies);
   EXPECT_EQ(cmp["worst_nrms_channels"]["structure_vertical"], 1);      // the midspan monitor
   EXPECT_EQ(cmp["worst_nrms_channels"]["wheel_vertical_force"], 32);  // four cars' wheels
+  EXPECT_EQ(cmp["worst_nrms_channels"]["vertical"], 28);              // four cars' bodies
   EXPECT_EQ(cmp["worst_nrms_channels"]["lateral"], 0);  // no lateral excitation: nothing moves sideways
   EXPECT_LT(structure, 0.005);
   EXPECT_LT(wheels, 0.03);
-  expect_case({"G-flexible", "G bridge-resonance, 1.6 s: deck monitor vertical NRMS", 3.049e-4, 100 * structure, "%", 0.01,
-               true, Reference::Regression, kPinned, 3});
-  expect_case({"G-flexible", "G bridge-resonance, 1.6 s: worst wheel vertical force NRMS", 1.419, 100 * wheels, "%", 0.01,
-               true, Reference::Regression, kPinned, 3});
+  const char* pinned = "pinned from 40bf892";
+  expect_case({"G-flexible", "G bridge-resonance, 3.6 s: deck monitor vertical NRMS", 4.477e-4, 100 * structure, "%",
+               0.01, true, Reference::Regression, pinned, 4});
+  expect_case({"G-flexible", "G bridge-resonance, 3.6 s: worst wheel vertical force NRMS", 1.329, 100 * wheels, "%",
+               0.01, true, Reference::Regression, pinned, 4});
+  expect_case({"G-flexible", "G bridge-resonance, 3.6 s: worst wheel lateral force NRMS (0.6 kN range)", 1.310,
+               100 * wheels_lateral, "%", 0.01, true, Reference::Regression, pinned, 4});
+  expect_case({"G-flexible", "G bridge-resonance, 3.6 s: worst body vertical NRMS", 4.417e-3, 100 * bodies, "%", 0.01,
+               true, Reference::Regression, pinned, 4});
   std::filesystem::remove_all(dir);
 }
 
