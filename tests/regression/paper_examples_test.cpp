@@ -236,18 +236,19 @@ TEST(PaperExamples, Example2LeaningRightWallIsStruckFirstThenTheLeft) {
 }
 
 // Example 1 on the 300 m flexible viaduct (200 modes, the walls' shells as Γ),
-// Bullet, cut to 1.5 s: its derailments come earlier than on the stiff
-// structure, on wheelset 2 first, the left wheel to the gauge side and the
-// right to the field side in the same step, then wheelset 4 alike.
-TEST(PaperExamples, Example1OnTheViaductDerailsOnWheelsetTwo) {
-  const PaperRun r = run_paper_scene("paper-example-1-viaduct", "bullet", "1.5s");
+// Bullet, the whole scene (3.4 s): its derailments come earlier than on the
+// stiff structure, on wheelset 2 first, the left wheel to the gauge side and
+// the right to the field side in the same step, then wheelset 4 alike; then C2
+// alone strikes the left wall.
+TEST(PaperExamples, Example1OnTheViaduct) {
+  const PaperRun r = run_paper_scene("paper-example-1-viaduct", "bullet", "3.4s");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const int kind = r.column("kind"), wheelset = r.column("wheelset"), wheel = r.column("wheel"), side = r.column("side");
   ASSERT_TRUE(kind >= 0 && wheelset >= 0 && wheel >= 0 && side >= 0);
   std::vector<std::vector<std::string>> derailments;
   for (const auto& e : r.events)
     if (e[kind] == "derailment") derailments.push_back(e);
-  ASSERT_EQ(derailments.size(), 4u) << "wheelsets 2 and 4, both wheels each, by 1.5 s";
+  ASSERT_GE(derailments.size(), 4u) << "wheelsets 2 and 4, both wheels each";
   const char* expected[4][3] = {{"2", "left", "gauge"}, {"2", "right", "field"}, {"4", "left", "gauge"}, {"4", "right", "field"}};
   for (size_t i = 0; i < 4; ++i) {
     EXPECT_EQ(derailments[i][wheelset], expected[i][0]) << i;
@@ -260,4 +261,14 @@ TEST(PaperExamples, Example1OnTheViaductDerailsOnWheelsetTwo) {
                std::stod(derailments[0][0]), "s", 1e-3, false, Reference::Regression, pinned, 5});
   expect_case({"F-viaduct", "F ex. 1 on the 300 m viaduct, bullet: wheelset 4 derails", 1.4839,
                std::stod(derailments[2][0]), "s", 1e-3, false, Reference::Regression, pinned, 5});
+  // The car body: C2 alone meets a wall, the left one.
+  EXPECT_LT(first_event(r, "body-contact", "right-wall"), 0.0);
+  ASSERT_TRUE(r.summary.contains("body_contact")) << r.output;
+  const json& points = r.summary["body_contact"]["points"];
+  ASSERT_EQ(points.size(), 4u);
+  for (size_t i : {0u, 2u, 3u}) EXPECT_EQ(points[i]["max_force_tonf"].get<double>(), 0.0) << points[i]["point"];
+  expect_case({"F-viaduct", "F ex. 1 on the 300 m viaduct, bullet: C2 first wall contact (left-wall)", 2.236,
+               first_event(r, "body-contact", "left-wall"), "s", 1e-3, false, Reference::Regression, pinned, 4});
+  expect_case({"F-viaduct", "F ex. 1 on the 300 m viaduct, bullet: C2 peak contact force", 20.56,
+               points[1]["max_force_tonf"].get<double>(), "tonf", 0.01, true, Reference::Regression, pinned, 4});
 }
