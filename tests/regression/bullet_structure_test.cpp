@@ -4,6 +4,7 @@
 // advance_modes); the rails the wheels see follow the deck.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -175,6 +176,48 @@ TEST(BulletStructure, ViaductUnderThePaperExcitationAgreesUntilDerailment) {
                100 * lateral.value, "%", 0.02, true, Reference::Regression, pinned, 3});
   expect_case({"G-viaduct", "paper-excitation-viaduct, until derailment: worst body vertical NRMS", 0.694,
                100 * vertical.value, "%", 0.02, true, Reference::Regression, pinned, 3});
+}
+
+}  // namespace
+
+namespace {
+
+// The synthetic El Centro-level motion on the 300 m viaduct
+// (scenes/viaduct-earthquake.xml, 3.4 s), both engines: the car stays on the
+// rails; the deck's lateral acceleration and the largest Q/P are pinned.
+TEST(BulletStructure, ViaductEarthquakeKeepsTheCarOnTheRails) {
+  namespace qs = quakerail::solver;
+  auto model = [](const char* method) {
+    return qs::compile(
+        quakerail::scene::read_scene(kSource + "/scenes/viaduct-earthquake.xml", {{"solver.method", method}}));
+  };
+  const qs::Model newmark_model = model("newmark"), bullet_model = model("bullet");
+  qs::Simulation newmark(newmark_model), bullet(bullet_model);
+  ASSERT_EQ(newmark.run().status, qs::RunStatus::Completed);
+  ASSERT_EQ(bullet.run().status, qs::RunStatus::Completed);
+  const auto c = quakerail::compare::compare_runs(newmark, bullet, "newmark", "bullet");
+  EXPECT_LT(c.derailment_a, 0.0) << "no derailment in 3.4 s";
+  EXPECT_LT(c.derailment_b, 0.0);
+  auto largest = [](const qs::Simulation& s, const std::string& suffix) {
+    double worst = 0.0;
+    for (const auto& p : s.peaks({suffix})) worst = std::max(worst, std::abs(p.value));
+    return worst;
+  };
+  using quakerail::testing::expect_case;
+  using quakerail::testing::Reference;
+  const char* pinned = "pinned from 2dbc48d";
+  expect_case({"G-viaduct", "viaduct-earthquake, 3.4 s: peak deck lateral acceleration (block 1), newmark", 7.959,
+               largest(newmark, "deck-block1.ay"), "m/s²", 0.01, true, Reference::Regression, pinned, 4});
+  expect_case({"G-viaduct", "viaduct-earthquake, 3.4 s: largest Q/P of any wheel, newmark", 2.619,
+               largest(newmark, ".derailment-coefficient"), "", 0.01, true, Reference::Regression, pinned, 4});
+  expect_case({"G-viaduct", "viaduct-earthquake, 3.4 s: largest Q/P of any wheel, bullet", 2.483,
+               largest(bullet, ".derailment-coefficient"), "", 0.01, true, Reference::Regression, pinned, 4});
+  const auto lateral = quakerail::compare::worst_nrms_of(c, ".y"), vertical = quakerail::compare::worst_nrms_of(c, ".z");
+  EXPECT_EQ(lateral.channels, 7);
+  expect_case({"G-viaduct", "viaduct-earthquake, 3.4 s: worst body lateral NRMS", 0.3004, 100 * lateral.value, "%",
+               0.02, true, Reference::Regression, pinned, 4});
+  expect_case({"G-viaduct", "viaduct-earthquake, 3.4 s: worst body vertical NRMS", 1.002, 100 * vertical.value, "%",
+               0.02, true, Reference::Regression, pinned, 4});
 }
 
 }  // namespace
