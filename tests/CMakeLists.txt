@@ -1,10 +1,12 @@
 include(GoogleTest)
-# Tests find the reference data beside the project root (../shared/data) and the
-# project's own files through these definitions.
-get_filename_component(QUAKERAIL_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+# Tests read reference data that is not part of the project (wheel and rail
+# profiles, the El Centro record): QUAKERAIL_REFERENCE_DATA, by default the
+# data directory beside the project root. The program itself never reads it.
+get_filename_component(default_reference_data "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+set(QUAKERAIL_REFERENCE_DATA "${default_reference_data}" CACHE PATH "Reference data the tests read")
 set(QUAKERAIL_TEST_DEFINITIONS
   QUAKERAIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  QUAKERAIL_SHARED_DATA="${QUAKERAIL_SHARED_DATA}"
+  QUAKERAIL_SHARED_DATA="${QUAKERAIL_REFERENCE_DATA}"
   QUAKERAIL_BINARY="$<TARGET_FILE:quakerail>")
 
 # Every test may record rows of docs/validation.md (support/validation_record.hpp)

@@ -2,8 +2,9 @@
 # Builds the libFuzzer targets of the input readers (clang, AddressSanitizer +
 # UBSan, in build-fuzz/) and runs each for SECONDS seconds (default 60), one
 # after the other, on a corpus seeded from scenes/, tests/data/, meshes/,
-# tests/fuzz/seeds/ and, when present, the tests' external reference data (the
-# S1002/UIC60 profiles and the El Centro record; docs/robustness.md "Fuzzing").
+# tests/fuzz/seeds/ and, when QUAKERAIL_REFERENCE_DATA names a directory of
+# reference data (profiles/, ground-motion/), those files too
+# (docs/robustness.md "Fuzzing").
 # Crashes, leaks and hangs are saved as build-fuzz/artifacts/<target>/crash-*
 # (and make the script fail).
 #
@@ -25,10 +26,10 @@ CC=clang CXX=clang++ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebI
   -DQUAKERAIL_BUILD_TESTS=OFF -DQUAKERAIL_BUILD_BENCHMARKS=OFF >/dev/null
 nice cmake --build "$build" -j"${QUAKERAIL_JOBS:-$(nproc)}" --target $(printf 'fuzz_%s ' "${targets[@]}")
 
-# The seed corpus: every input the project already has of each kind. The
-# external reference data sit where the tests look for them; a missing file is
+# The seed corpus: every input the project already has of each kind, and the
+# reference data named by QUAKERAIL_REFERENCE_DATA if any; a missing file is
 # skipped (seed copies only files that exist).
-shared="$root/../shared/data"
+reference=${QUAKERAIL_REFERENCE_DATA:-$root/no-reference-data}
 seed() {  # seed TARGET FILE... (mesh inputs get their extension byte in front)
   local target=$1; shift
   local dir="$build/corpus/$target"
@@ -40,8 +41,8 @@ seed() {  # seed TARGET FILE... (mesh inputs get their extension byte in front)
 }
 seed units tests/fuzz/seeds/units/*
 seed scene tests/fuzz/seeds/scene/* scenes/*.xml scenes/vehicles/*.xml tests/data/bad/*.xml
-seed profile tests/fuzz/seeds/profile/* "$shared"/profiles/*
-seed record tests/fuzz/seeds/record/* tests/data/bad/*.dat "$shared"/ground-motion/*
+seed profile tests/fuzz/seeds/profile/* "$reference"/profiles/*
+seed record tests/fuzz/seeds/record/* tests/data/bad/*.dat "$reference"/ground-motion/*
 seed mesh tests/fuzz/seeds/mesh/*
 for f in meshes/*.obj tests/data/bad/*.obj; do
   mkdir -p "$build/corpus/mesh"
