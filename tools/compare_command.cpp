@@ -78,18 +78,25 @@ int run_compare(const CompareCommand& c, const std::string& command_line) {
   if (!c.quiet) {
     std::printf("window: 0 to %.4f s (first derailment in either run%s, else the end)\n", cmp.window_end,
                 cmp.until >= 0 ? " or --until" : "");
-    std::printf("worst NRMS (bullet vs newmark): lateral %.4g, vertical %.4g, roll %.4g, yaw %.4g\n",
-                compare::worst_nrms(cmp, ".y"), compare::worst_nrms(cmp, ".z"), compare::worst_nrms(cmp, ".roll"),
-                compare::worst_nrms(cmp, ".yaw"));
-    std::printf("worst NRMS of the wheel forces: lateral %.4g, vertical %.4g\n", compare::worst_nrms(cmp, ".lateral-force"),
-                compare::worst_nrms(cmp, ".vertical-force"));
-    if (compare::worst_nrms(cmp, ".uy") >= 0 || compare::worst_nrms(cmp, ".uz") >= 0)
-      std::printf("worst NRMS of the structure's monitors: lateral %.4g, vertical %.4g\n", compare::worst_nrms(cmp, ".uy"),
-                  compare::worst_nrms(cmp, ".uz"));
+    // A group with no channel compared (none recorded, or every reference still) says so.
+    auto nrms = [&](const char* suffix, bool after = false) {
+      const compare::WorstNrms w = compare::worst_nrms_of(cmp, suffix, after);
+      if (w.channels == 0) return std::string("none compared");
+      char text[32];
+      std::snprintf(text, sizeof text, "%.4g", w.value);
+      return std::string(text);
+    };
+    std::printf("worst NRMS (bullet vs newmark): lateral %s, vertical %s, roll %s, yaw %s\n", nrms(".y").c_str(),
+                nrms(".z").c_str(), nrms(".roll").c_str(), nrms(".yaw").c_str());
+    std::printf("worst NRMS of the wheel forces: lateral %s, vertical %s\n", nrms(".lateral-force").c_str(),
+                nrms(".vertical-force").c_str());
+    if (compare::worst_nrms_of(cmp, ".uy").channels + compare::worst_nrms_of(cmp, ".uz").channels > 0)
+      std::printf("worst NRMS of the structure's monitors: lateral %s, vertical %s\n", nrms(".uy").c_str(),
+                  nrms(".uz").c_str());
     if (cmp.derailment_a >= 0 || cmp.derailment_b >= 0)
-      std::printf("after the window (where the runs part): lateral %.4g, vertical %.4g, roll %.4g, yaw %.4g\n",
-                  compare::worst_nrms(cmp, ".y", true), compare::worst_nrms(cmp, ".z", true),
-                  compare::worst_nrms(cmp, ".roll", true), compare::worst_nrms(cmp, ".yaw", true));
+      std::printf("after the window (where the runs part): lateral %s, vertical %s, roll %s, yaw %s\n",
+                  nrms(".y", true).c_str(), nrms(".z", true).c_str(), nrms(".roll", true).c_str(),
+                  nrms(".yaw", true).c_str());
     std::printf("%-20s %10s %10s %10s\n", "first event", "newmark [s]", "bullet [s]", "diff [s]");
     for (const auto& e : cmp.events) {
       if (e.time_a < 0 && e.time_b < 0) continue;

@@ -93,28 +93,26 @@ WheelRows::PlainForce WheelRows::set(const solver::Model& model, size_t w, doubl
   Tangent& tangent = tangents[w];
   const bool reuse = tangent.age > 0 && tangent.age < kTangentRefresh && tangent.stiffness_ratio < 0.1 &&
                      tangent.mode == mode && tangent.in_contact == f.in_contact && tangent.flange == f.flange_contact;
-  contact::WheelRailForces p;
-  contact::WheelRailKinematics kp = k;
+  // −∂(force)/∂(input) of the law at k, one input perturbed by `step`.
+  const auto slope = [&](double contact::WheelRailKinematics::*input, double step,
+                         double contact::WheelRailForces::*force) {
+    contact::WheelRailKinematics kp = k;
+    kp.*input += step;
+    contact::WheelRailForces p;
+    pipeline::contact_law(model, mode, kp, p);
+    return -(p.*force - f.*force) / step;
+  };
   double kzz = 0, czz = 0, kyy = 0, cyy = 0;
   if (reuse) {
     kzz = tangent.kzz, czz = tangent.czz, kyy = tangent.kyy, cyy = tangent.cyy;
     ++tangent.age;
   } else if (f.in_contact) {
-    kp.d_z = k.d_z + kPositionStep;
-    pipeline::contact_law(model, mode, kp, p);
-    kzz = -(p.vertical - f.vertical) / kPositionStep;
-    kp = k;
-    kp.d_z_rate = k.d_z_rate + kRateStep;
-    pipeline::contact_law(model, mode, kp, p);
-    czz = -(p.vertical - f.vertical) / kRateStep;
-    kp = k;
-    kp.d_y = k.d_y + kPositionStep;
-    pipeline::contact_law(model, mode, kp, p);
-    kyy = -(p.lateral - f.lateral) / kPositionStep;
-    kp = k;
-    kp.d_y_rate = k.d_y_rate + kRateStep;
-    pipeline::contact_law(model, mode, kp, p);
-    cyy = -(p.lateral - f.lateral) / kRateStep;
+    using K = contact::WheelRailKinematics;
+    using F = contact::WheelRailForces;
+    kzz = slope(&K::d_z, kPositionStep, &F::vertical);
+    czz = slope(&K::d_z_rate, kRateStep, &F::vertical);
+    kyy = slope(&K::d_y, kPositionStep, &F::lateral);
+    cyy = slope(&K::d_y_rate, kRateStep, &F::lateral);
   }
 
   const btVector3 point = rb.getCenterOfMassPosition() + arm;

@@ -199,13 +199,16 @@ TEST(BulletEngineRegression, PaperExample2UntilDerailment) {
                100 * cmp["worst_nrms"]["lateral"].get<double>(), "%", 0.01, true, Reference::Regression, kPinned, 4});
   expect_case({"G", scene + ", to the first derailment: worst vertical NRMS", 5.221,
                100 * cmp["worst_nrms"]["vertical"].get<double>(), "%", 0.01, true, Reference::Regression, kPinned, 4});
+  int wall_contacts = 0;
   for (const auto& e : cmp["first_events"])
     if (e["kind"] == "body-contact") {
+      ++wall_contacts;
       expect_case({"G", scene + ", first wall contact, newmark", 1.5450, e["newmark"].get<double>(), "s", 1e-3, false,
                    Reference::Regression, kPinned, 5});
       expect_case({"G", scene + ", first wall contact, bullet", 1.5460, e["bullet"].get<double>(), "s", 1e-3, false,
                    Reference::Regression, kPinned, 5});
     }
+  EXPECT_EQ(wall_contacts, 1) << "the right wall is struck before the derailment";
   std::filesystem::remove_all(dir);
 }
 
